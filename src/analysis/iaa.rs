@@ -7,6 +7,7 @@ use nalgebra::{DMatrix, DVector, Vector3};
 use crate::analysis::contact::{constraint_row, ConstraintRow, ContactModel, Equation, SwitchRule};
 use crate::analysis::generalized_forces::{actuator_columns, external_load_force};
 use crate::analysis::passive::{passive_elements, PassiveElement};
+use crate::dynamics::dense::axpy;
 use crate::dynamics::spatial::{angular, linear, Motion};
 use crate::dynamics::spd::spd_inverse;
 use crate::dynamics::{self, Data};
@@ -133,7 +134,6 @@ pub struct IaaSolver<'m> {
     work: DMatrix<f64>,
     sparse: SparseColumns,
     with_velocity: Vec<bool>,
-    x: DMatrix<f64>,
 }
 
 /// Multipliers of rows with a Jacobian norm below this (relative to the largest) are redundant
@@ -187,7 +187,6 @@ impl<'m> IaaSolver<'m> {
             work: DMatrix::zeros(n, n),
             sparse: SparseColumns::default(),
             with_velocity: vec![false; nc],
-            x: DMatrix::zeros(n, nc),
         })
     }
 
@@ -317,7 +316,7 @@ impl<'m> IaaSolver<'m> {
             });
         }
 
-        // X = M⁻¹F for every contributor at once.
+        // M⁻¹ once per frame; every contributor's answer is then a sparse product with it.
         spd_inverse(&d.mass_matrix, &mut self.minv, &mut self.work, 1e-14).map_err(|_| {
             InputError::new(
                 "singular-mass-matrix",
@@ -327,19 +326,9 @@ impl<'m> IaaSolver<'m> {
         })?;
         let minv = &self.minv;
         // The contributors' force columns are sparse (a muscle acts on the few coordinates its
-        // path crosses): keep their nonzeros and form X = M⁻¹F column by column from them.
+        // path crosses): keep their nonzeros.
         let sparse = &mut self.sparse;
         sparse.build(&self.forces);
-        let mv = minv.as_slice();
-        for c in 0..nc {
-            let xc = &mut self.x.as_mut_slice()[c * n..(c + 1) * n];
-            xc.fill(0.0);
-            for &(k, v) in sparse.column(c) {
-                for (x, m) in xc.iter_mut().zip(&mv[k * n..(k + 1) * n]) {
-                    *x += m * v;
-                }
-            }
-        }
 
         // The active set: OpenSim's unilateral conditions on the total solution, foot by foot,
         // re-solving after each foot. A system is rebuilt only when the set has changed.
@@ -379,44 +368,35 @@ impl<'m> IaaSolver<'m> {
             }
         }
 
-        // Every contributor: λ = A⁻¹(G M⁻¹ F + b), u̇ = X − Y·λ.
-        let lambda = sys.multipliers(sparse, nc, with_velocity);
-        // These products have a small inner dimension (the few constraint rows, 3 COM rows),
-        // where plain loops over contiguous columns beat a general matrix product.
-        let mut acc = self.x.clone();
-        let mr = lambda.nrows();
-        let (ys, ls) = (sys.y.as_slice(), lambda.as_slice());
+        // Every contributor at once: its accelerations, reactions and COM acceleration are
+        // linear in its (sparse) force column, through the frame's constrained response.
+        let (j_com, c_com) = com_jacobian(m, d, &self.vel_acc);
+        let response = sys.response(d, &feet, minv, &j_com, &c_com);
+        let nr = 6 * feet.len();
+        let mut acc = DMatrix::zeros(n, nc);
+        let mut reactions = DMatrix::zeros(nr, nc);
+        let mut com_acc = Vec::with_capacity(nc);
+        let (p, q, jp) = (
+            response.p.as_slice(),
+            response.q.as_slice(),
+            response.jp.as_slice(),
+        );
         for c in 0..nc {
             let ac = &mut acc.as_mut_slice()[c * n..(c + 1) * n];
-            for i in 0..mr {
-                let l = ls[c * mr + i];
-                for (a, y) in ac.iter_mut().zip(&ys[i * n..(i + 1) * n]) {
-                    *a -= y * l;
-                }
+            let rc = &mut reactions.as_mut_slice()[c * nr..(c + 1) * nr];
+            let mut com = [0.0; 3];
+            for &(k, v) in sparse.column(c) {
+                axpy(ac, &p[k * n..(k + 1) * n], v);
+                axpy(rc, &q[k * nr..(k + 1) * nr], v);
+                axpy(&mut com, &jp[3 * k..3 * k + 3], v);
             }
+            if with_velocity[c] {
+                axpy(ac, response.acc_velocity.as_slice(), 1.0);
+                axpy(rc, response.reaction_velocity.as_slice(), 1.0);
+                axpy(&mut com, response.com_velocity.as_slice(), 1.0);
+            }
+            com_acc.push(Vector3::from(com));
         }
-        let (j_com, c_com) = com_jacobian(m, d, &self.vel_acc);
-        let jt = j_com.transpose();
-        let js = jt.as_slice();
-        let com_acc = (0..nc)
-            .map(|c| {
-                let ac = &acc.as_slice()[c * n..(c + 1) * n];
-                let dot = |r: usize| {
-                    js[r * n..(r + 1) * n]
-                        .iter()
-                        .zip(ac)
-                        .map(|(j, a)| j * a)
-                        .sum::<f64>()
-                };
-                Vector3::new(dot(0), dot(1), dot(2))
-                    + if with_velocity[c] {
-                        c_com
-                    } else {
-                        Vector3::zeros()
-                    }
-            })
-            .collect();
-        let reactions = sys.reactions(d, &feet, &lambda);
         let n_multipliers = feet
             .iter()
             .map(|f| f.equations.iter().filter(|e| e.1).count())
@@ -588,29 +568,80 @@ impl ConstraintSystem {
             .unwrap_or(0.0)
     }
 
-    /// Per contributor (column of λ), per foot: the Gᵀλ spatial force on the foot as
-    /// [Fx, Fy, Fz, Mx, My, Mz], moment about the foot's origin.
-    fn reactions(&self, d: &Data, feet: &[FootContact], lambda: &DMatrix<f64>) -> DMatrix<f64> {
-        // R (6·feet × rows): each row's unit spatial force moved to its foot's origin; then R·λ.
-        let mut r = DMatrix::zeros(6 * feet.len(), self.rows.len());
-        for (i, (f, _, unit)) in self.rows.iter().enumerate() {
-            if *f == usize::MAX {
-                continue;
+    /// The frame's constrained response: for a force column F, u̇ = P·F, the reactions are
+    /// Q·F and the COM acceleration J_com·P·F; a column that carries the velocity terms adds the
+    /// `*_velocity` vectors. From λ = A⁻¹(Yᵀ F + b) and u̇ = M⁻¹F − Yλ (Y = M⁻¹Gᵀ, A = G Y):
+    /// P = M⁻¹ − K Yᵀ with K = Y A⁻¹, Q = R A⁻¹ Yᵀ (R: each row's unit force on its foot),
+    /// velocity terms −K b, R A⁻¹ b and −J_com K b + c_com. Forming P once costs about as much
+    /// as two contributors of the direct route, and every contributor then costs one sparse
+    /// product instead of a constraint solve.
+    fn response(
+        &self,
+        d: &Data,
+        feet: &[FootContact],
+        minv: &DMatrix<f64>,
+        j_com: &nalgebra::Matrix3xX<f64>,
+        c_com: &Vector3<f64>,
+    ) -> Response {
+        let n = minv.nrows();
+        let mr = self.rows.len();
+        let nr = 6 * feet.len();
+        let mut p = minv.clone();
+        let mut q = DMatrix::zeros(nr, n);
+        let mut acc_velocity = DVector::zeros(n);
+        let mut reaction_velocity = DVector::zeros(nr);
+        if mr > 0 {
+            // R (6·feet × rows): each row's unit spatial force moved to its foot's origin.
+            let mut r = DMatrix::zeros(nr, mr);
+            for (i, (f, _, unit)) in self.rows.iter().enumerate() {
+                if *f == usize::MAX {
+                    continue;
+                }
+                let o = d.body_origin[feet[*f].body];
+                let force = linear(unit);
+                let moment = angular(unit) - o.cross(&force);
+                for k in 0..3 {
+                    r[(6 * f + k, i)] = force[k];
+                    r[(6 * f + 3 + k, i)] = moment[k];
+                }
             }
-            let o = d.body_origin[feet[*f].body];
-            let force = linear(unit);
-            let moment = angular(unit) - o.cross(&force);
-            for k in 0..3 {
-                r[(6 * f + k, i)] = force[k];
-                r[(6 * f + 3 + k, i)] = moment[k];
+            let k_mat = &self.y * &self.a_inv;
+            let ra = &r * &self.a_inv;
+            let (ys, ks, rs) = (self.y.as_slice(), k_mat.as_slice(), ra.as_slice());
+            let (ps, qs) = (p.as_mut_slice(), q.as_mut_slice());
+            for c in 0..n {
+                let pc = &mut ps[c * n..(c + 1) * n];
+                let qc = &mut qs[c * nr..(c + 1) * nr];
+                for i in 0..mr {
+                    let y = ys[i * n + c];
+                    axpy(pc, &ks[i * n..(i + 1) * n], -y);
+                    axpy(qc, &rs[i * nr..(i + 1) * nr], y);
+                }
             }
+            acc_velocity = -(&k_mat * &self.bias);
+            reaction_velocity = &ra * &self.bias;
         }
-        let mut out = DMatrix::zeros(6 * feet.len(), lambda.ncols());
-        if !self.rows.is_empty() {
-            out.gemm(1.0, &r, lambda, 0.0);
+        let jp = j_com * &p;
+        let com_velocity = j_com * &acc_velocity + c_com;
+        Response {
+            p,
+            q,
+            jp,
+            acc_velocity,
+            reaction_velocity,
+            com_velocity,
         }
-        out
     }
+}
+
+/// A frame's constrained response (see `ConstraintSystem::response`).
+struct Response {
+    p: DMatrix<f64>,
+    q: DMatrix<f64>,
+    jp: nalgebra::Matrix3xX<f64>,
+    acc_velocity: DVector<f64>,
+    reaction_velocity: DVector<f64>,
+    com_velocity: Vector3<f64>,
 }
 
 /// The nonzeros of each column of a matrix (reused across frames).

@@ -2,6 +2,7 @@
 
 pub mod center_of_mass;
 pub mod data;
+pub mod dense;
 pub mod forward_dynamics;
 pub mod inverse_dynamics;
 pub mod kinematics;

@@ -4,6 +4,8 @@
 
 use nalgebra::DMatrix;
 
+use crate::dynamics::dense::dot;
+
 /// Why an inversion failed: the matrix is not (numerically) positive definite.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct NotPositiveDefinite {
@@ -34,10 +36,10 @@ pub fn spd_inverse(
         // L(j, k) for k < j, then the pivot
         for k in 0..j {
             let lk = &done[k * n..k * n + k];
-            let s: f64 = lk.iter().zip(&lj[..k]).map(|(x, y)| x * y).sum();
+            let s = dot(lk, &lj[..k]);
             lj[k] = (a[j * n + k] - s) / done[k * n + k];
         }
-        let d = a[j * n + j] - lj[..j].iter().map(|x| x * x).sum::<f64>();
+        let d = a[j * n + j] - dot(&lj[..j], &lj[..j]);
         if d.is_nan() || d <= tol {
             return Err(NotPositiveDefinite { pivot: j });
         }
@@ -51,11 +53,7 @@ pub fn spd_inverse(
         let wj = &mut w[j * n..(j + 1) * n];
         wj[j] = 1.0 / l[j * n + j];
         for i in j + 1..n {
-            let s: f64 = l[i * n + j..i * n + i]
-                .iter()
-                .zip(&wj[j..i])
-                .map(|(x, y)| x * y)
-                .sum();
+            let s = dot(&l[i * n + j..i * n + i], &wj[j..i]);
             wj[i] = -s / l[i * n + i];
         }
     }
@@ -64,11 +62,7 @@ pub fn spd_inverse(
     let inv = l;
     for c in 0..n {
         for r in 0..=c {
-            let s: f64 = w[r * n + c..r * n + n]
-                .iter()
-                .zip(&w[c * n + c..c * n + n])
-                .map(|(x, y)| x * y)
-                .sum();
+            let s = dot(&w[r * n + c..r * n + n], &w[c * n + c..c * n + n]);
             inv[r + c * n] = s;
             inv[c + r * n] = s;
         }

@@ -10,7 +10,8 @@
 //! * Generalized force per unit tension (= OpenSim's moment arm, `MomentArmSolver`): only
 //!   segments whose two points lie on different bodies apply forces (`GeometryPath::produceForces`);
 //!   a moving point adds `e·∂p/∂q` on its coordinate. This equals −∂length/∂q except where a
-//!   moving point borders a segment that lies on one body.
+//!   moving point borders a segment that lies on one body. Coordinates that move both bodies of
+//!   a segment get exactly zero from it (OpenSim's sum cancels there to round-off).
 
 use nalgebra::Vector3;
 
@@ -147,9 +148,20 @@ pub fn path_geometry(
                 continue;
             }
             let e = (b.position - a.position).normalize();
-            // Unit tension pulls a towards b and b towards a.
-            add_point_force(data, a.body, e, &a.position, g);
-            add_point_force(data, b.body, -e, &b.position, g);
+            // Unit tension pulls a towards b and b towards a. The pair has no net force or
+            // moment, so on the coordinates that move both bodies (their common chain from the
+            // root) it cancels exactly: only the rest of each chain is visited.
+            let (chain_a, chain_b) = (
+                &data.body_coordinates[a.body],
+                &data.body_coordinates[b.body],
+            );
+            let common = chain_a
+                .iter()
+                .zip(chain_b)
+                .take_while(|(x, y)| x == y)
+                .count();
+            add_point_force(data, &chain_a[common..], e, &a.position, g);
+            add_point_force(data, &chain_b[common..], -e, &b.position, g);
             if let Some((c, dpdq)) = a.moving {
                 g[c] += dpdq.dot(&e);
             }
@@ -164,10 +176,17 @@ pub fn path_geometry(
     }
 }
 
-/// Adds Jᵀ·f for a point force `f` at `p` on `body` to the generalized forces `g`.
-fn add_point_force(data: &Data, body: usize, f: Vector3<f64>, p: &Vector3<f64>, g: &mut [f64]) {
+/// Adds Jᵀ·f for a point force `f` at `p` on a body to the generalized forces `g`, over the
+/// `coordinates` of the body's chain that are wanted.
+fn add_point_force(
+    data: &Data,
+    coordinates: &[usize],
+    f: Vector3<f64>,
+    p: &Vector3<f64>,
+    g: &mut [f64],
+) {
     let sf = force_at_point(f, p);
-    for &k in &data.body_coordinates[body] {
+    for &k in coordinates {
         g[k] += data.motion[k].dot(&sf);
     }
 }
