@@ -1,6 +1,6 @@
 //! Algorithms cross-checked against each other on the real gait models (states from the
 //! OpenSim reference frames): CRBA vs RNEA, inverse dynamics identity, SPD mass matrix, kinetic
-//! energy, gravity as −∂V/∂q, velocity force as the Lagrangian term, moment arms as −∂l/∂q.
+//! energy, tree-sparse M⁻¹ vs the dense Cholesky inverse, gravity as −∂V/∂q, velocity force as the Lagrangian term, moment arms as −∂l/∂q.
 
 mod common;
 
@@ -91,6 +91,40 @@ fn mass_matrix_is_symmetric_positive_definite_and_equals_rnea_columns() {
                 );
             }
         }
+    }
+}
+
+#[test]
+fn tree_sparse_inverse_equals_dense_cholesky_inverse() {
+    let Some(cases) = cases() else { return };
+    for c in cases {
+        let m = &c.model;
+        let n = m.n_coordinates();
+        let mut d = Data::new(m);
+        let (mut tree, mut dense, mut work) = (
+            nalgebra::DMatrix::zeros(n, n),
+            nalgebra::DMatrix::zeros(n, n),
+            nalgebra::DMatrix::zeros(n, n),
+        );
+        let mut worst = 0.0f64;
+        for (q, _, _) in &c.states {
+            dynamics::update_positions(m, &mut d, q);
+            dynamics::compute_mass_matrix(m, &mut d);
+            dynamics::mass_matrix_inverse(&mut d, &mut tree, 1e-14).unwrap();
+            dynamics::spd::spd_inverse(
+                d.mass_matrix.as_slice(),
+                n,
+                dense.as_mut_slice(),
+                work.as_mut_slice(),
+                1e-14,
+            )
+            .unwrap();
+            worst = worst.max((&tree - &dense).amax() / dense.amax());
+            let identity = &d.mass_matrix * &tree;
+            assert!((identity - nalgebra::DMatrix::identity(n, n)).amax() < 1e-10);
+        }
+        println!("{}: tree vs dense M⁻¹ {worst:.1e} rel", m.name);
+        assert!(worst < 1e-12, "{}: {worst:e}", m.name);
     }
 }
 

@@ -98,16 +98,16 @@ impl Equation {
     }
 }
 
-/// A row of the constraint Jacobian with its velocity term, and the spatial force (ground
-/// Plücker) that a unit multiplier applies to the body as Gᵀλ.
-#[derive(Debug, Clone)]
-pub struct ConstraintRow {
-    pub row: Vec<f64>,
+/// What one equation contributes besides its Jacobian row: the velocity term, and the spatial
+/// force (ground Plücker) that a unit multiplier applies to the body as Gᵀλ.
+#[derive(Debug, Clone, Copy)]
+pub struct ConstraintTerms {
     pub bias: f64,
     pub unit_force: Motion,
 }
 
-/// The row of one equation for contact point `p` (ground) on `body`. `a_vel`: the body's
+/// Writes the Jacobian row of one equation for contact point `p` (ground) on `body` into `row`
+/// (length n_coordinates, overwritten) and returns its other terms. `a_vel`: the body's
 /// velocity-only spatial acceleration (u̇ = 0, no gravity).
 pub fn constraint_row(
     data: &Data,
@@ -115,12 +115,12 @@ pub fn constraint_row(
     p: &Vector3<f64>,
     eq: Equation,
     a_vel: &Motion,
-    n: usize,
-) -> ConstraintRow {
+    row: &mut [f64],
+) -> ConstraintTerms {
     let v = data.body_velocity[body];
     let w = angular(&v);
-    let mut row = vec![0.0; n];
-    let point_eq = |d: Vector3<f64>, row: &mut Vec<f64>| -> (f64, Motion) {
+    row.fill(0.0);
+    let point_eq = |d: Vector3<f64>, row: &mut [f64]| -> (f64, Motion) {
         // d·(J_p u̇ + J̇_p u): J_p columns are lin(S) + ang(S) × p.
         let pd = p.cross(&d);
         for &k in &data.body_coordinates[body] {
@@ -134,7 +134,7 @@ pub fn constraint_row(
             crate::dynamics::spatial::force_at_point(d, p),
         )
     };
-    let angular_eq = |e: Vector3<f64>, row: &mut Vec<f64>| -> (f64, Motion) {
+    let angular_eq = |e: Vector3<f64>, row: &mut [f64]| -> (f64, Motion) {
         for &k in &data.body_coordinates[body] {
             row[k] = e.dot(&angular(&data.motion[k]));
         }
@@ -144,22 +144,18 @@ pub fn constraint_row(
         )
     };
     let (bias, unit_force) = match eq {
-        Equation::Normal => point_eq(Vector3::y(), &mut row),
-        Equation::NoSlipX => point_eq(Vector3::x(), &mut row),
-        Equation::NoSlipZ => point_eq(Vector3::z(), &mut row),
+        Equation::Normal => point_eq(Vector3::y(), row),
+        Equation::NoSlipX => point_eq(Vector3::x(), row),
+        Equation::NoSlipZ => point_eq(Vector3::z(), row),
         Equation::Torsion => {
             // Simbody ConstantAngle with base axis X (ground) and follower axis Z (foot, as it
             // stands now): ŷ·α + ω·((ω × ẑ) × x̂) = α_y + ω_x ω_z.
-            let (b, f) = angular_eq(Vector3::y(), &mut row);
+            let (b, f) = angular_eq(Vector3::y(), row);
             (b + w.x * w.z, f)
         }
-        Equation::AngularX => angular_eq(Vector3::x(), &mut row),
-        Equation::AngularY => angular_eq(Vector3::y(), &mut row),
-        Equation::AngularZ => angular_eq(Vector3::z(), &mut row),
+        Equation::AngularX => angular_eq(Vector3::x(), row),
+        Equation::AngularY => angular_eq(Vector3::y(), row),
+        Equation::AngularZ => angular_eq(Vector3::z(), row),
     };
-    ConstraintRow {
-        row,
-        bias,
-        unit_force,
-    }
+    ConstraintTerms { bias, unit_force }
 }

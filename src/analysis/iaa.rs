@@ -4,12 +4,12 @@
 
 use nalgebra::{DMatrix, DVector, Vector3};
 
-use crate::analysis::contact::{constraint_row, ConstraintRow, ContactModel, Equation, SwitchRule};
+use crate::analysis::constraint_system::{ConstraintSystem, Response};
+use crate::analysis::contact::{ContactModel, Equation, SwitchRule};
 use crate::analysis::generalized_forces::{actuator_columns, external_load_force};
 use crate::analysis::passive::{passive_elements, PassiveElement};
 use crate::dynamics::dense::axpy;
 use crate::dynamics::spatial::{angular, linear, Motion};
-use crate::dynamics::spd::spd_inverse;
 use crate::dynamics::{self, Data};
 use crate::error::InputError;
 use crate::geometry::PathScratch;
@@ -131,14 +131,11 @@ pub struct IaaSolver<'m> {
     locked: Vec<usize>,
     forces: DMatrix<f64>,
     minv: DMatrix<f64>,
-    work: DMatrix<f64>,
     sparse: SparseColumns,
+    system: ConstraintSystem,
+    response: Response,
     with_velocity: Vec<bool>,
 }
-
-/// Multipliers of rows with a Jacobian norm below this (relative to the largest) are redundant
-/// (e.g. out-of-plane equations of a planar model) and set to zero.
-const REDUNDANT_ROW: f64 = 1e-12;
 
 impl<'m> IaaSolver<'m> {
     /// A solver whose contributors are `actuators` (indices into `Model::forces`), every passive
@@ -184,8 +181,9 @@ impl<'m> IaaSolver<'m> {
             locked: (0..n).filter(|&k| model.coordinates[k].locked).collect(),
             forces: DMatrix::zeros(n, nc),
             minv: DMatrix::zeros(n, n),
-            work: DMatrix::zeros(n, n),
             sparse: SparseColumns::default(),
+            system: ConstraintSystem::default(),
+            response: Response::default(),
             with_velocity: vec![false; nc],
         })
     }
@@ -317,7 +315,7 @@ impl<'m> IaaSolver<'m> {
         }
 
         // M⁻¹ once per frame; every contributor's answer is then a sparse product with it.
-        spd_inverse(&d.mass_matrix, &mut self.minv, &mut self.work, 1e-14).map_err(|_| {
+        dynamics::mass_matrix_inverse(d, &mut self.minv, 1e-14).map_err(|_| {
             InputError::new(
                 "singular-mass-matrix",
                 format!("at t = {time} s the mass matrix is not positive definite"),
@@ -332,13 +330,14 @@ impl<'m> IaaSolver<'m> {
 
         // The active set: OpenSim's unilateral conditions on the total solution, foot by foot,
         // re-solving after each foot. A system is rebuilt only when the set has changed.
-        let mut sys = ConstraintSystem::build(d, &feet, &self.locked, &self.vel_acc, minv, time)?;
+        let sys = &mut self.system;
+        sys.build(d, &feet, &self.locked, &self.vel_acc, minv, time)?;
         if self.settings.model == ContactModel::Rolling {
             for f in 0..feet.len() {
                 if !feet[f].active {
                     continue;
                 }
-                let lambda = sys.multipliers(sparse, 1, &[true]);
+                let lambda = sys.multipliers(sparse.column(0));
                 let get = |e: Equation| sys.lambda_of(&lambda, f, e);
                 let normal = -get(Equation::Normal);
                 let torque = get(Equation::Torsion);
@@ -362,8 +361,7 @@ impl<'m> IaaSolver<'m> {
                     e.1 = on[i];
                 }
                 if changed {
-                    sys =
-                        ConstraintSystem::build(d, &feet, &self.locked, &self.vel_acc, minv, time)?;
+                    sys.build(d, &feet, &self.locked, &self.vel_acc, minv, time)?;
                 }
             }
         }
@@ -371,16 +369,13 @@ impl<'m> IaaSolver<'m> {
         // Every contributor at once: its accelerations, reactions and COM acceleration are
         // linear in its (sparse) force column, through the frame's constrained response.
         let (j_com, c_com) = com_jacobian(m, d, &self.vel_acc);
-        let response = sys.response(d, &feet, minv, &j_com, &c_com);
+        let response = &mut self.response;
+        sys.response(d, &feet, minv, &j_com, &c_com, response);
         let nr = 6 * feet.len();
         let mut acc = DMatrix::zeros(n, nc);
         let mut reactions = DMatrix::zeros(nr, nc);
         let mut com_acc = Vec::with_capacity(nc);
-        let (p, q, jp) = (
-            response.p.as_slice(),
-            response.q.as_slice(),
-            response.jp.as_slice(),
-        );
+        let (p, q, jp) = (&response.p, &response.q, &response.jp);
         for c in 0..nc {
             let ac = &mut acc.as_mut_slice()[c * n..(c + 1) * n];
             let rc = &mut reactions.as_mut_slice()[c * nr..(c + 1) * nr];
@@ -391,9 +386,9 @@ impl<'m> IaaSolver<'m> {
                 axpy(&mut com, &jp[3 * k..3 * k + 3], v);
             }
             if with_velocity[c] {
-                axpy(ac, response.acc_velocity.as_slice(), 1.0);
-                axpy(rc, response.reaction_velocity.as_slice(), 1.0);
-                axpy(&mut com, response.com_velocity.as_slice(), 1.0);
+                axpy(ac, &response.acc_velocity, 1.0);
+                axpy(rc, &response.reaction_velocity, 1.0);
+                axpy(&mut com, &response.com_velocity, 1.0);
             }
             com_acc.push(Vector3::from(com));
         }
@@ -438,212 +433,6 @@ fn com_jacobian(
     (j, c)
 }
 
-/// The active constraint rows of a frame, factored for repeated solves.
-struct ConstraintSystem {
-    /// (foot, equation) per kept row; locked-coordinate rows have foot = usize::MAX. Rows whose
-    /// Jacobian vanishes (redundant, e.g. out-of-plane equations of a planar model) are left
-    /// out: their multipliers are zero.
-    rows: Vec<(usize, Equation, Motion)>,
-    g: DMatrix<f64>,
-    bias: DVector<f64>,
-    /// M⁻¹Gᵀ (n × rows) and its transpose G M⁻¹ (rows × n).
-    y: DMatrix<f64>,
-    yt: DMatrix<f64>,
-    /// (G M⁻¹ Gᵀ)⁻¹.
-    a_inv: DMatrix<f64>,
-}
-
-impl ConstraintSystem {
-    fn build(
-        d: &Data,
-        feet: &[FootContact],
-        locked: &[usize],
-        vel_acc: &[Motion],
-        minv: &DMatrix<f64>,
-        time: f64,
-    ) -> Result<ConstraintSystem, InputError> {
-        let n = minv.nrows();
-        let mut all: Vec<(usize, Equation, ConstraintRow)> = Vec::new();
-        for (f, foot) in feet.iter().enumerate() {
-            for &(e, on) in &foot.equations {
-                if on {
-                    all.push((
-                        f,
-                        e,
-                        constraint_row(d, foot.body, &foot.point_ground, e, &vel_acc[foot.body], n),
-                    ));
-                }
-            }
-        }
-        for &k in locked {
-            let mut row = vec![0.0; n];
-            row[k] = 1.0;
-            all.push((
-                usize::MAX,
-                Equation::Normal,
-                ConstraintRow {
-                    row,
-                    bias: 0.0,
-                    unit_force: Motion::zeros(),
-                },
-            ));
-        }
-        let scale = all.iter().map(|r| norm(&r.2.row)).fold(0.0, f64::max);
-        all.retain(|r| norm(&r.2.row) > REDUNDANT_ROW * scale);
-        let mk = all.len();
-        let g = DMatrix::from_fn(mk, n, |i, k| all[i].2.row[k]);
-        let bias = DVector::from_fn(mk, |i, _| all[i].2.bias);
-        let mut yt = DMatrix::zeros(mk, n);
-        yt.gemm(1.0, &g, minv, 0.0);
-        let y = yt.transpose();
-        let mut a_inv = DMatrix::zeros(mk, mk);
-        if mk > 0 {
-            let a = &g * &y;
-            let a = (&a + a.transpose()) * 0.5;
-            let mut work = DMatrix::zeros(mk, mk);
-            if spd_inverse(&a, &mut a_inv, &mut work, 1e-12).is_err() {
-                let which: Vec<String> = all
-                    .iter()
-                    .map(|r| match r.0 {
-                        usize::MAX => "a locked coordinate".to_string(),
-                        f => format!("{} of contact {}", r.1.name(), f),
-                    })
-                    .collect();
-                return Err(InputError::new(
-                    "singular-contact-constraint",
-                    format!("at t = {time} s the contact constraints are linearly dependent ({}): the ground reaction cannot be decomposed", which.join(", ")),
-                )
-                .with_hint("use fewer constraint equations (e.g. --contact rolling or point instead of weld), or check that the contact bodies can move"));
-            }
-        }
-        let rows = all
-            .into_iter()
-            .map(|(f, e, r)| (f, e, r.unit_force))
-            .collect();
-        Ok(ConstraintSystem {
-            rows,
-            g,
-            bias,
-            y,
-            yt,
-            a_inv,
-        })
-    }
-
-    /// λ (rows × columns of `x`) for contributors whose unconstrained accelerations are the
-    /// columns of `x` = M⁻¹F; `with_velocity[c]` adds the velocity terms to column c.
-    /// λ (rows × `ncols`) for the first `ncols` contributors of `f` (their force columns):
-    /// λ = A⁻¹(G M⁻¹ F + b), with b only for the columns `with_velocity`.
-    fn multipliers(&self, f: &SparseColumns, ncols: usize, with_velocity: &[bool]) -> DMatrix<f64> {
-        let m = self.g.nrows();
-        if m == 0 {
-            return DMatrix::zeros(0, ncols);
-        }
-        let mut rhs = DMatrix::zeros(m, ncols);
-        let yt = self.yt.as_slice();
-        for (c, &vel) in with_velocity.iter().enumerate().take(ncols) {
-            let rc = &mut rhs.as_mut_slice()[c * m..(c + 1) * m];
-            for &(k, v) in f.column(c) {
-                for (r, y) in rc.iter_mut().zip(&yt[k * m..(k + 1) * m]) {
-                    *r += y * v;
-                }
-            }
-            if vel {
-                for (r, b) in rc.iter_mut().zip(self.bias.iter()) {
-                    *r += b;
-                }
-            }
-        }
-        let mut lambda = DMatrix::zeros(m, ncols);
-        lambda.gemm(1.0, &self.a_inv, &rhs, 0.0);
-        lambda
-    }
-
-    /// The multiplier of `foot`'s equation `e` for the first column (0 when not enforced or redundant).
-    fn lambda_of(&self, lambda: &DMatrix<f64>, foot: usize, e: Equation) -> f64 {
-        self.rows
-            .iter()
-            .position(|r| r.0 == foot && r.1 == e)
-            .map(|i| lambda[(i, 0)])
-            .unwrap_or(0.0)
-    }
-
-    /// The frame's constrained response: for a force column F, u̇ = P·F, the reactions are
-    /// Q·F and the COM acceleration J_com·P·F; a column that carries the velocity terms adds the
-    /// `*_velocity` vectors. From λ = A⁻¹(Yᵀ F + b) and u̇ = M⁻¹F − Yλ (Y = M⁻¹Gᵀ, A = G Y):
-    /// P = M⁻¹ − K Yᵀ with K = Y A⁻¹, Q = R A⁻¹ Yᵀ (R: each row's unit force on its foot),
-    /// velocity terms −K b, R A⁻¹ b and −J_com K b + c_com. Forming P once costs about as much
-    /// as two contributors of the direct route, and every contributor then costs one sparse
-    /// product instead of a constraint solve.
-    fn response(
-        &self,
-        d: &Data,
-        feet: &[FootContact],
-        minv: &DMatrix<f64>,
-        j_com: &nalgebra::Matrix3xX<f64>,
-        c_com: &Vector3<f64>,
-    ) -> Response {
-        let n = minv.nrows();
-        let mr = self.rows.len();
-        let nr = 6 * feet.len();
-        let mut p = minv.clone();
-        let mut q = DMatrix::zeros(nr, n);
-        let mut acc_velocity = DVector::zeros(n);
-        let mut reaction_velocity = DVector::zeros(nr);
-        if mr > 0 {
-            // R (6·feet × rows): each row's unit spatial force moved to its foot's origin.
-            let mut r = DMatrix::zeros(nr, mr);
-            for (i, (f, _, unit)) in self.rows.iter().enumerate() {
-                if *f == usize::MAX {
-                    continue;
-                }
-                let o = d.body_origin[feet[*f].body];
-                let force = linear(unit);
-                let moment = angular(unit) - o.cross(&force);
-                for k in 0..3 {
-                    r[(6 * f + k, i)] = force[k];
-                    r[(6 * f + 3 + k, i)] = moment[k];
-                }
-            }
-            let k_mat = &self.y * &self.a_inv;
-            let ra = &r * &self.a_inv;
-            let (ys, ks, rs) = (self.y.as_slice(), k_mat.as_slice(), ra.as_slice());
-            let (ps, qs) = (p.as_mut_slice(), q.as_mut_slice());
-            for c in 0..n {
-                let pc = &mut ps[c * n..(c + 1) * n];
-                let qc = &mut qs[c * nr..(c + 1) * nr];
-                for i in 0..mr {
-                    let y = ys[i * n + c];
-                    axpy(pc, &ks[i * n..(i + 1) * n], -y);
-                    axpy(qc, &rs[i * nr..(i + 1) * nr], y);
-                }
-            }
-            acc_velocity = -(&k_mat * &self.bias);
-            reaction_velocity = &ra * &self.bias;
-        }
-        let jp = j_com * &p;
-        let com_velocity = j_com * &acc_velocity + c_com;
-        Response {
-            p,
-            q,
-            jp,
-            acc_velocity,
-            reaction_velocity,
-            com_velocity,
-        }
-    }
-}
-
-/// A frame's constrained response (see `ConstraintSystem::response`).
-struct Response {
-    p: DMatrix<f64>,
-    q: DMatrix<f64>,
-    jp: nalgebra::Matrix3xX<f64>,
-    acc_velocity: DVector<f64>,
-    reaction_velocity: DVector<f64>,
-    com_velocity: Vector3<f64>,
-}
-
 /// The nonzeros of each column of a matrix (reused across frames).
 #[derive(Debug, Clone, Default)]
 struct SparseColumns {
@@ -652,21 +441,18 @@ struct SparseColumns {
 }
 
 impl SparseColumns {
-    /// Keeps the entries above `RELATIVE_ZERO` × the column's largest: a muscle's generalized
-    /// force on the root (pelvis) coordinates is analytically zero (its two ends pull on the body
-    /// with equal and opposite forces) and numerically ~1e-17 of its joint moments; dropping such
-    /// round-off changes results by less than that and keeps the columns sparse.
+    /// Keeps the nonzero entries. A muscle's generalized force is exactly zero on the coordinates
+    /// that move all of its bodies (the root's, for most muscles: see `path_geometry`), so its
+    /// column holds only the few joints it crosses.
     fn build(&mut self, a: &DMatrix<f64>) {
-        const RELATIVE_ZERO: f64 = 1e-14;
         self.entries.clear();
         self.start.clear();
         let n = a.nrows();
         for c in 0..a.ncols() {
             self.start.push(self.entries.len());
             let col = &a.as_slice()[c * n..(c + 1) * n];
-            let cut = RELATIVE_ZERO * col.iter().fold(0.0f64, |m, v| m.max(v.abs()));
             for (k, &v) in col.iter().enumerate() {
-                if v.abs() > cut {
+                if v != 0.0 {
                     self.entries.push((k, v));
                 }
             }
@@ -677,8 +463,4 @@ impl SparseColumns {
     fn column(&self, c: usize) -> &[(usize, f64)] {
         &self.entries[self.start[c]..self.start[c + 1]]
     }
-}
-
-fn norm(v: &[f64]) -> f64 {
-    v.iter().map(|x| x * x).sum::<f64>().sqrt()
 }

@@ -1,5 +1,6 @@
-//! Analyses on top of the numeric core: induced accelerations (and, later, induced positions).
+//! Analyses on top of the numeric core: induced accelerations and induced positions.
 
+mod constraint_system;
 pub mod contact;
 pub mod events;
 pub mod generalized_forces;

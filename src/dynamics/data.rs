@@ -49,6 +49,18 @@ pub struct Data {
     pub ancestors: Vec<Vec<usize>>,
     /// For each body, the coordinates whose motion moves it, from the root down.
     pub body_coordinates: Vec<Vec<usize>>,
+    /// The coordinates as one tree (a joint's coordinates chained in their joint order): for
+    /// coordinate k, its chain from the root down to k itself. M(i, j) ≠ 0 only when one of
+    /// i, j lies on the other's chain, which is what the tree-sparse factorization uses.
+    pub coordinate_chain: Vec<Vec<usize>>,
+    /// The coordinates ordered so that every one comes after its whole chain.
+    pub chain_order: Vec<usize>,
+    /// `chain_common[r * n + c]`: length of the common root part of the chains of r and c.
+    pub chain_common: Vec<usize>,
+    /// Scratch of the tree-sparse factorization (n × n; entry (k, j) for j on k's chain).
+    pub factor: DMatrix<f64>,
+    /// Scratch: row k of L⁻¹ on k's chain, `factor_inverse[k * n + p]` for chain position p.
+    pub factor_inverse: Vec<f64>,
     /// Scratch for recursive algorithms.
     pub acc: Vec<Motion>,
     pub force: Vec<SpatialForce>,
@@ -99,7 +111,34 @@ impl Data {
             }
             list.reverse();
         }
+        let coordinate_chain: Vec<Vec<usize>> = (0..nq)
+            .map(|k| {
+                let list = &body_coordinates[model.joints[model.coordinates[k].joint].child_body];
+                let at = list
+                    .iter()
+                    .position(|&c| c == k)
+                    .expect("a coordinate moves its joint's child body");
+                list[..=at].to_vec()
+            })
+            .collect();
+        let mut chain_order: Vec<usize> = (0..nq).collect();
+        chain_order.sort_by_key(|&k| coordinate_chain[k].len());
+        let mut chain_common = vec![0; nq * nq];
+        for r in 0..nq {
+            for c in 0..nq {
+                chain_common[r * nq + c] = coordinate_chain[r]
+                    .iter()
+                    .zip(&coordinate_chain[c])
+                    .take_while(|(a, b)| a == b)
+                    .count();
+            }
+        }
         Data {
+            coordinate_chain,
+            chain_order,
+            chain_common,
+            factor: DMatrix::zeros(nq, nq),
+            factor_inverse: vec![0.0; nq * nq],
             body_coordinates,
             body_rotation: vec![Matrix3::identity(); nb],
             body_origin: vec![Vector3::zeros(); nb],

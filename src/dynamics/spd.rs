@@ -2,8 +2,6 @@
 //! matrices) by Cholesky factorization, written for the sizes of gait models (n ≲ 50) where
 //! one explicit inverse followed by matrix products is faster than repeated triangular solves.
 
-use nalgebra::DMatrix;
-
 use crate::dynamics::dense::dot;
 
 /// Why an inversion failed: the matrix is not (numerically) positive definite.
@@ -13,22 +11,22 @@ pub struct NotPositiveDefinite {
     pub pivot: usize,
 }
 
-/// Writes A⁻¹ into `out` (same size as `a`). A pivot d_k² ≤ `relative_tolerance`·max(diag A)
-/// counts as singular. `work` is scratch of the same size.
+/// Writes A⁻¹ into `out` for the n × n matrix `a` (column-major slices of length n², like
+/// nalgebra's storage; A is symmetric so the order does not matter). A pivot d_k² ≤
+/// `relative_tolerance`·max(diag A) counts as singular. `work` is scratch of the same size.
 pub fn spd_inverse(
-    a: &DMatrix<f64>,
-    out: &mut DMatrix<f64>,
-    work: &mut DMatrix<f64>,
+    a: &[f64],
+    n: usize,
+    out: &mut [f64],
+    work: &mut [f64],
     relative_tolerance: f64,
 ) -> Result<(), NotPositiveDefinite> {
-    let n = a.nrows();
-    assert!(a.ncols() == n && out.shape() == (n, n) && work.shape() == (n, n));
-    let a = a.as_slice();
+    assert!(a.len() == n * n && out.len() == n * n && work.len() == n * n);
     let diag_max = (0..n).map(|i| a[i * n + i]).fold(0.0f64, f64::max);
     let tol = relative_tolerance * diag_max;
     // Row-major lower factor: l[i * n + k] = L(i, k) for k ≤ i (rows are contiguous, so the
     // inner products below run over contiguous memory).
-    let l = work.as_mut_slice();
+    let l = work;
     l.fill(0.0);
     for j in 0..n {
         let (done, rest) = l.split_at_mut(j * n);
@@ -47,7 +45,7 @@ pub fn spd_inverse(
     }
     // Columns of W = L⁻¹ by forward substitution, each stored contiguously in `out`:
     // w_j = out[j·n ..], with w_j[i] = (δ_ij − Σ_{k=j}^{i−1} L(i, k) w_j[k]) / L(i, i).
-    let w = out.as_mut_slice();
+    let w = out;
     w.fill(0.0);
     for j in 0..n {
         let wj = &mut w[j * n..(j + 1) * n];
@@ -74,6 +72,7 @@ pub fn spd_inverse(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use nalgebra::DMatrix;
 
     #[test]
     fn inverts_an_spd_matrix() {
@@ -83,7 +82,7 @@ mod tests {
             });
             let a = &b * b.transpose() + DMatrix::identity(n, n);
             let (mut inv, mut w) = (DMatrix::zeros(n, n), DMatrix::zeros(n, n));
-            spd_inverse(&a, &mut inv, &mut w, 1e-14).unwrap();
+            spd_inverse(a.as_slice(), n, inv.as_mut_slice(), w.as_mut_slice(), 1e-14).unwrap();
             assert!(
                 (&a * &inv - DMatrix::identity(n, n)).amax() < 1e-10,
                 "n = {n}"
@@ -95,9 +94,9 @@ mod tests {
     #[test]
     fn refuses_a_singular_matrix() {
         let a = DMatrix::from_row_slice(2, 2, &[1.0, 1.0, 1.0, 1.0]);
-        let (mut inv, mut w) = (DMatrix::zeros(2, 2), DMatrix::zeros(2, 2));
+        let (mut inv, mut w) = ([0.0; 4], [0.0; 4]);
         assert_eq!(
-            spd_inverse(&a, &mut inv, &mut w, 1e-12),
+            spd_inverse(a.as_slice(), 2, &mut inv, &mut w, 1e-12),
             Err(NotPositiveDefinite { pivot: 1 })
         );
     }

@@ -1,0 +1,291 @@
+//! One frame's constraint algebra: the enforced contact (and lock) rows G with their velocity
+//! terms b, Y = M⁻¹Gᵀ, A⁻¹ = (G M⁻¹ Gᵀ)⁻¹, and from them the constrained response that every
+//! contributor is read from. The solver owns one system and one response and refills them
+//! frame after frame, so the buffers are allocated once.
+//!
+//! With M·u̇ = F − Gᵀλ and G·u̇ = −b: λ = A⁻¹(Yᵀ F + b) and u̇ = M⁻¹F − Yλ, i.e.
+//! u̇ = P·F − K·b with K = Y A⁻¹ and P = M⁻¹ − K Yᵀ (the contributor's ground reaction is
+//! R·λ, R holding each row's unit force on its foot). P, Q = R A⁻¹ Yᵀ and J_com·P are formed
+//! once per frame; each contributor is then one sparse product with its force column.
+
+use nalgebra::{DMatrix, Matrix3xX, Vector3};
+
+use crate::analysis::contact::{constraint_row, Equation};
+use crate::analysis::iaa::FootContact;
+use crate::dynamics::dense::{axpy, dot};
+use crate::dynamics::spatial::{angular, linear, Motion};
+use crate::dynamics::spd::spd_inverse;
+use crate::dynamics::Data;
+use crate::error::InputError;
+
+/// Multipliers of rows with a Jacobian norm below this (relative to the largest) are redundant
+/// (e.g. out-of-plane equations of a planar model) and set to zero.
+const REDUNDANT_ROW: f64 = 1e-12;
+
+/// The `foot` of a locked coordinate's row.
+const LOCK: usize = usize::MAX;
+
+/// The enforced constraint rows of a frame, factored for repeated solves.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct ConstraintSystem {
+    n: usize,
+    /// (foot, equation, unit force of Gᵀλ on the foot) per kept row; locked-coordinate rows
+    /// have foot = `LOCK`. Rows whose Jacobian vanishes are left out: their multipliers are 0.
+    rows: Vec<(usize, Equation, Motion)>,
+    /// G, row-major (rows × n).
+    g: Vec<f64>,
+    bias: Vec<f64>,
+    /// Y = M⁻¹Gᵀ, column-major (n × rows).
+    y: Vec<f64>,
+    /// A = G Y and its inverse (rows × rows), with scratch.
+    a: Vec<f64>,
+    a_inv: Vec<f64>,
+    work: Vec<f64>,
+}
+
+/// A frame's constrained response: for a force column F, u̇ = P·F, the reactions (6 per foot:
+/// force, moment about the foot's origin, ground) are Q·F and the COM acceleration J_com·P·F;
+/// a column that carries the velocity terms adds the `*_velocity` vectors. Column-major.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Response {
+    pub p: Vec<f64>,
+    pub q: Vec<f64>,
+    pub jp: Vec<f64>,
+    pub acc_velocity: Vec<f64>,
+    pub reaction_velocity: Vec<f64>,
+    pub com_velocity: [f64; 3],
+    /// Scratch: K = Y A⁻¹ (n × rows), R (6·feet × rows), R A⁻¹.
+    k: Vec<f64>,
+    r: Vec<f64>,
+    ra: Vec<f64>,
+}
+
+impl ConstraintSystem {
+    /// Refills the system with the enforced equations of `feet` and the `locked` coordinates at
+    /// the state of `d`. `vel_acc`: each body's velocity-only spatial acceleration.
+    pub fn build(
+        &mut self,
+        d: &Data,
+        feet: &[FootContact],
+        locked: &[usize],
+        vel_acc: &[Motion],
+        minv: &DMatrix<f64>,
+        time: f64,
+    ) -> Result<(), InputError> {
+        let n = minv.nrows();
+        self.n = n;
+        self.rows.clear();
+        self.g.clear();
+        self.bias.clear();
+        for (f, foot) in feet.iter().enumerate() {
+            for &(e, on) in &foot.equations {
+                if on {
+                    let start = self.g.len();
+                    self.g.resize(start + n, 0.0);
+                    let t = constraint_row(
+                        d,
+                        foot.body,
+                        &foot.point_ground,
+                        e,
+                        &vel_acc[foot.body],
+                        &mut self.g[start..],
+                    );
+                    self.rows.push((f, e, t.unit_force));
+                    self.bias.push(t.bias);
+                }
+            }
+        }
+        for &k in locked {
+            let start = self.g.len();
+            self.g.resize(start + n, 0.0);
+            self.g[start + k] = 1.0;
+            self.rows.push((LOCK, Equation::Normal, Motion::zeros()));
+            self.bias.push(0.0);
+        }
+
+        // Leave out redundant rows (compacting in place).
+        let norms: Vec<f64> = self
+            .g
+            .chunks_exact(n.max(1))
+            .map(|row| dot(row, row).sqrt())
+            .collect();
+        let scale = norms.iter().copied().fold(0.0, f64::max);
+        let mut kept = 0;
+        for (i, &norm) in norms.iter().enumerate() {
+            if norm > REDUNDANT_ROW * scale {
+                if kept != i {
+                    self.g.copy_within(i * n..(i + 1) * n, kept * n);
+                    self.rows[kept] = self.rows[i];
+                    self.bias[kept] = self.bias[i];
+                }
+                kept += 1;
+            }
+        }
+        self.rows.truncate(kept);
+        self.bias.truncate(kept);
+        self.g.truncate(kept * n);
+        let m = kept;
+
+        // Y = M⁻¹Gᵀ column by column from the few nonzeros of each row (a foot's chain).
+        let mv = minv.as_slice();
+        self.y.clear();
+        self.y.resize(n * m, 0.0);
+        for i in 0..m {
+            let yi = &mut self.y[i * n..(i + 1) * n];
+            for (k, &gik) in self.g[i * n..(i + 1) * n].iter().enumerate() {
+                if gik != 0.0 {
+                    axpy(yi, &mv[k * n..(k + 1) * n], gik);
+                }
+            }
+        }
+        // A = G Y, symmetrized against round-off.
+        self.a.clear();
+        self.a.resize(m * m, 0.0);
+        for j in 0..m {
+            for i in 0..m {
+                self.a[j * m + i] = dot(&self.g[i * n..(i + 1) * n], &self.y[j * n..(j + 1) * n]);
+            }
+        }
+        for j in 0..m {
+            for i in 0..j {
+                let v = (self.a[j * m + i] + self.a[i * m + j]) * 0.5;
+                self.a[j * m + i] = v;
+                self.a[i * m + j] = v;
+            }
+        }
+        self.a_inv.clear();
+        self.a_inv.resize(m * m, 0.0);
+        self.work.clear();
+        self.work.resize(m * m, 0.0);
+        if m > 0 && spd_inverse(&self.a, m, &mut self.a_inv, &mut self.work, 1e-12).is_err() {
+            let which: Vec<String> = self
+                .rows
+                .iter()
+                .map(|r| match r.0 {
+                    LOCK => "a locked coordinate".to_string(),
+                    f => format!("{} of contact {}", r.1.name(), f),
+                })
+                .collect();
+            return Err(InputError::new(
+                "singular-contact-constraint",
+                format!("at t = {time} s the contact constraints are linearly dependent ({}): the ground reaction cannot be decomposed", which.join(", ")),
+            )
+            .with_hint("use fewer constraint equations (e.g. --contact rolling or point instead of weld), or check that the contact bodies can move"));
+        }
+        Ok(())
+    }
+
+    /// λ = A⁻¹(Yᵀ F + b) for one force column given by its nonzeros (k, F_k), with the
+    /// velocity terms b.
+    pub fn multipliers(&self, force: &[(usize, f64)]) -> Vec<f64> {
+        let (n, m) = (self.n, self.rows.len());
+        let rhs: Vec<f64> = (0..m)
+            .map(|i| {
+                let yi = &self.y[i * n..(i + 1) * n];
+                force.iter().map(|&(k, v)| yi[k] * v).sum::<f64>() + self.bias[i]
+            })
+            .collect();
+        (0..m)
+            .map(|i| (0..m).map(|j| self.a_inv[j * m + i] * rhs[j]).sum())
+            .collect()
+    }
+
+    /// The multiplier of `foot`'s equation `e` in `lambda` (0 when not enforced or redundant).
+    pub fn lambda_of(&self, lambda: &[f64], foot: usize, e: Equation) -> f64 {
+        self.rows
+            .iter()
+            .position(|r| r.0 == foot && r.1 == e)
+            .map(|i| lambda[i])
+            .unwrap_or(0.0)
+    }
+
+    /// Fills `out` with this system's response (see [`Response`]); `j_com`, `c_com`: the COM
+    /// acceleration is J_com·u̇ + c_com.
+    pub fn response(
+        &self,
+        d: &Data,
+        feet: &[FootContact],
+        minv: &DMatrix<f64>,
+        j_com: &Matrix3xX<f64>,
+        c_com: &Vector3<f64>,
+        out: &mut Response,
+    ) {
+        let n = self.n;
+        let m = self.rows.len();
+        let nr = 6 * feet.len();
+        out.p.clear();
+        out.p.extend_from_slice(minv.as_slice());
+        reset(&mut out.q, nr * n);
+        reset(&mut out.acc_velocity, n);
+        reset(&mut out.reaction_velocity, nr);
+        if m > 0 {
+            // R: each row's unit spatial force moved to its foot's origin.
+            reset(&mut out.r, nr * m);
+            for (i, (f, _, unit)) in self.rows.iter().enumerate() {
+                if *f == LOCK {
+                    continue;
+                }
+                let o = d.body_origin[feet[*f].body];
+                let force = linear(unit);
+                let moment = angular(unit) - o.cross(&force);
+                for k in 0..3 {
+                    out.r[i * nr + 6 * f + k] = force[k];
+                    out.r[i * nr + 6 * f + 3 + k] = moment[k];
+                }
+            }
+            // K = Y A⁻¹ and R A⁻¹, column j = Σ_i (column i) A⁻¹(i, j).
+            reset(&mut out.k, n * m);
+            reset(&mut out.ra, nr * m);
+            for j in 0..m {
+                for i in 0..m {
+                    let aij = self.a_inv[j * m + i];
+                    axpy(
+                        &mut out.k[j * n..(j + 1) * n],
+                        &self.y[i * n..(i + 1) * n],
+                        aij,
+                    );
+                    axpy(
+                        &mut out.ra[j * nr..(j + 1) * nr],
+                        &out.r[i * nr..(i + 1) * nr],
+                        aij,
+                    );
+                }
+            }
+            // P = M⁻¹ − K Yᵀ and Q = R A⁻¹ Yᵀ, column c from row c of Y.
+            for c in 0..n {
+                let pc = &mut out.p[c * n..(c + 1) * n];
+                let qc = &mut out.q[c * nr..(c + 1) * nr];
+                for i in 0..m {
+                    let y = self.y[i * n + c];
+                    axpy(pc, &out.k[i * n..(i + 1) * n], -y);
+                    axpy(qc, &out.ra[i * nr..(i + 1) * nr], y);
+                }
+            }
+            // Velocity terms: −K b and R A⁻¹ b.
+            for (i, &b) in self.bias.iter().enumerate() {
+                axpy(&mut out.acc_velocity, &out.k[i * n..(i + 1) * n], -b);
+                axpy(&mut out.reaction_velocity, &out.ra[i * nr..(i + 1) * nr], b);
+            }
+        }
+        // J_com·P, column c from column c of P.
+        reset(&mut out.jp, 3 * n);
+        let js = j_com.as_slice();
+        for c in 0..n {
+            let jc = &mut out.jp[3 * c..3 * c + 3];
+            for (r, &prc) in out.p[c * n..(c + 1) * n].iter().enumerate() {
+                axpy(jc, &js[3 * r..3 * r + 3], prc);
+            }
+        }
+        let mut com = [c_com.x, c_com.y, c_com.z];
+        for (r, &a) in out.acc_velocity.iter().enumerate() {
+            axpy(&mut com, &js[3 * r..3 * r + 3], a);
+        }
+        out.com_velocity = com;
+    }
+}
+
+/// Resizes `v` to `len` zeros (keeping its allocation).
+fn reset(v: &mut Vec<f64>, len: usize) {
+    v.clear();
+    v.resize(len, 0.0);
+}

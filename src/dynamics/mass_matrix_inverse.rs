@@ -1,0 +1,168 @@
+//! M⁻¹ from the tree-sparse factorization M = LᵀL (Featherstone 2005, "Efficient
+//! factorization of the joint space inertia matrix for branched kinematic trees").
+//!
+//! In a branched tree M(i, j) vanishes unless one coordinate lies on the other's chain to the
+//! root, and L keeps exactly that pattern (no fill-in) when it is factored from the leaves
+//! towards the root. L⁻¹ has the same pattern, so with X = L⁻¹ the inverse M⁻¹ = X Xᵀ is a dot
+//! product over the common root part of two chains: for a gait model whose legs share only the
+//! pelvis this is about half the work of a dense Cholesky inverse. Cross-checked against the
+//! dense [`spd_inverse`](crate::dynamics::spd::spd_inverse) in the tests.
+
+use nalgebra::DMatrix;
+
+use crate::dynamics::data::Data;
+use crate::dynamics::dense::axpy;
+use crate::dynamics::spd::NotPositiveDefinite;
+
+/// Writes M⁻¹ of `data.mass_matrix` into `out` (n × n). A pivot L(k,k)² ≤
+/// `relative_tolerance`·max(diag M) counts as singular (`pivot` = that coordinate).
+/// Needs [`compute_mass_matrix`](crate::dynamics::mass_matrix::compute_mass_matrix).
+pub fn mass_matrix_inverse(
+    data: &mut Data,
+    out: &mut DMatrix<f64>,
+    relative_tolerance: f64,
+) -> Result<(), NotPositiveDefinite> {
+    let n = data.mass_matrix.nrows();
+    assert!(out.shape() == (n, n));
+    let diag_max = (0..n)
+        .map(|i| data.mass_matrix[(i, i)])
+        .fold(0.0f64, f64::max);
+    let tol = relative_tolerance * diag_max;
+    let h = &mut data.factor;
+    h.copy_from(&data.mass_matrix);
+
+    // LTL, deepest coordinates first: afterwards h(k, j) = L(k, j) for j on k's chain.
+    // (h is column-major: h(i, j) = hs[j·n + i].)
+    let hs = h.as_mut_slice();
+    for &k in data.chain_order.iter().rev() {
+        let chain = &data.coordinate_chain[k];
+        let ancestors = &chain[..chain.len() - 1];
+        let d = hs[k * n + k];
+        if d.is_nan() || d <= tol {
+            return Err(NotPositiveDefinite { pivot: k });
+        }
+        let lkk = d.sqrt();
+        hs[k * n + k] = lkk;
+        let r = 1.0 / lkk;
+        for &i in ancestors {
+            hs[i * n + k] *= r;
+        }
+        for (pi, &i) in ancestors.iter().enumerate() {
+            let hki = hs[i * n + k];
+            for &j in &ancestors[..=pi] {
+                hs[j * n + i] -= hki * hs[j * n + k];
+            }
+        }
+    }
+    let h = &data.factor;
+
+    // X = L⁻¹ row by row, ancestors first: from Σ_j L(k, j) X(j, i) = δ_ki,
+    // X(k, ·) = −(Σ_{j on k's chain above k} L(k, j) X(j, ·)) / L(k, k), X(k, k) = 1/L(k, k).
+    // Row k is stored over k's chain positions, and row j's positions are a prefix of them.
+    let x = &mut data.factor_inverse;
+    for &k in &data.chain_order {
+        let chain = &data.coordinate_chain[k];
+        let last = chain.len() - 1;
+        let (before, rest) = x.split_at_mut(k * n);
+        let (row, after) = rest.split_at_mut(n);
+        let row = &mut row[..=last];
+        row.fill(0.0);
+        for (q, &j) in chain[..last].iter().enumerate() {
+            let xj = if j < k {
+                &before[j * n..j * n + q + 1]
+            } else {
+                &after[(j - k - 1) * n..(j - k - 1) * n + q + 1]
+            };
+            axpy(&mut row[..=q], xj, h[(k, j)]);
+        }
+        let r = -1.0 / h[(k, k)];
+        for v in &mut row[..last] {
+            *v *= r;
+        }
+        row[last] = 1.0 / h[(k, k)];
+    }
+
+    // M⁻¹ = X Xᵀ: (r, c) is a dot product over the common root part of the two chains.
+    let common = &data.chain_common;
+    let o = out.as_mut_slice();
+    for c in 0..n {
+        let xc = &x[c * n..(c + 1) * n];
+        for r in 0..=c {
+            let len = common[r * n + c];
+            let xr = &x[r * n..(r + 1) * n];
+            // Short (≤ the chain depth): two interleaved partial sums beat the general kernel.
+            let (mut s0, mut s1) = (0.0, 0.0);
+            let mut p = 0;
+            while p + 1 < len {
+                s0 += xr[p] * xc[p];
+                s1 += xr[p + 1] * xc[p + 1];
+                p += 2;
+            }
+            if p < len {
+                s0 += xr[p] * xc[p];
+            }
+            let v = s0 + s1;
+            o[c * n + r] = v;
+            o[r * n + c] = v;
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dynamics::spd::spd_inverse;
+    use crate::dynamics::{compute_mass_matrix, update_positions};
+    use crate::model::load::parse_osim;
+
+    /// The built-in 23-coordinate model (pelvis free, two legs, a back) at several poses.
+    #[test]
+    fn equals_the_dense_inverse_on_the_built_in_model() {
+        let model = parse_osim(crate::fixture::DEFAULT_MODEL).unwrap();
+        let n = model.n_coordinates();
+        let mut d = Data::new(&model);
+        let (mut tree, mut dense, mut work) = (
+            DMatrix::zeros(n, n),
+            DMatrix::zeros(n, n),
+            DMatrix::zeros(n, n),
+        );
+        for s in 0..5 {
+            let q: Vec<f64> = (0..n)
+                .map(|k| 0.3 * ((k * 7 + s * 3) as f64).sin())
+                .collect();
+            update_positions(&model, &mut d, &q);
+            compute_mass_matrix(&model, &mut d);
+            mass_matrix_inverse(&mut d, &mut tree, 1e-14).unwrap();
+            spd_inverse(
+                d.mass_matrix.as_slice(),
+                n,
+                dense.as_mut_slice(),
+                work.as_mut_slice(),
+                1e-14,
+            )
+            .unwrap();
+            assert!((&tree - &dense).amax() < 1e-12 * dense.amax(), "pose {s}");
+        }
+    }
+
+    #[test]
+    fn refuses_a_massless_chain() {
+        let model = parse_osim(crate::fixture::DEFAULT_MODEL).unwrap();
+        let n = model.n_coordinates();
+        let mut d = Data::new(&model);
+        update_positions(&model, &mut d, &vec![0.0; n]);
+        compute_mass_matrix(&model, &mut d);
+        // A coordinate that moves nothing: its row and column of M vanish.
+        let k = n - 1;
+        for j in 0..n {
+            d.mass_matrix[(k, j)] = 0.0;
+            d.mass_matrix[(j, k)] = 0.0;
+        }
+        let mut out = DMatrix::zeros(n, n);
+        assert_eq!(
+            mass_matrix_inverse(&mut d, &mut out, 1e-14),
+            Err(NotPositiveDefinite { pivot: k })
+        );
+    }
+}
