@@ -43,12 +43,14 @@ pub(crate) struct ConstraintSystem {
     work: Vec<f64>,
 }
 
-/// A frame's constrained response: for a force column F, u̇ = P·F, the reactions (6 per foot:
-/// force, moment about the foot's origin, ground) are Q·F and the COM acceleration J_com·P·F;
-/// a column that carries the velocity terms adds the `*_velocity` vectors. Column-major.
+/// A frame's constrained response: for a force column F, u̇ = P·F, the reactions (6 per foot
+/// with enforced rows, in `feet_on` order: force, moment about the foot's origin, ground) are
+/// Q·F and the COM acceleration J_com·P·F; a column that carries the velocity terms adds the
+/// `*_velocity` vectors. Column-major. Feet without enforced rows have zero reactions.
 #[derive(Debug, Clone, Default)]
 pub(crate) struct Response {
     pub p: Vec<f64>,
+    pub feet_on: Vec<usize>,
     pub q: Vec<f64>,
     pub jp: Vec<f64>,
     pub acc_velocity: Vec<f64>,
@@ -212,7 +214,10 @@ impl ConstraintSystem {
     ) {
         let n = self.n;
         let m = self.rows.len();
-        let nr = 6 * feet.len();
+        out.feet_on.clear();
+        out.feet_on
+            .extend((0..feet.len()).filter(|&f| self.rows.iter().any(|r| r.0 == f)));
+        let nr = 6 * out.feet_on.len();
         out.p.clear();
         out.p.extend_from_slice(minv.as_slice());
         reset(&mut out.q, nr * n);
@@ -225,12 +230,17 @@ impl ConstraintSystem {
                 if *f == LOCK {
                     continue;
                 }
+                let slot = out
+                    .feet_on
+                    .iter()
+                    .position(|x| x == f)
+                    .expect("foot has rows");
                 let o = d.body_origin[feet[*f].body];
                 let force = linear(unit);
                 let moment = angular(unit) - o.cross(&force);
                 for k in 0..3 {
-                    out.r[i * nr + 6 * f + k] = force[k];
-                    out.r[i * nr + 6 * f + 3 + k] = moment[k];
+                    out.r[i * nr + 6 * slot + k] = force[k];
+                    out.r[i * nr + 6 * slot + 3 + k] = moment[k];
                 }
             }
             // K = Y A⁻¹ and R A⁻¹, column j = Σ_i (column i) A⁻¹(i, j).
@@ -251,14 +261,20 @@ impl ConstraintSystem {
                     );
                 }
             }
-            // P = M⁻¹ − K Yᵀ and Q = R A⁻¹ Yᵀ, column c from row c of Y.
+            // P = M⁻¹ − K Yᵀ (symmetric: its lower triangle, then mirrored) and
+            // Q = R A⁻¹ Yᵀ, column c from row c of Y.
             for c in 0..n {
-                let pc = &mut out.p[c * n..(c + 1) * n];
+                let pc = &mut out.p[c * n + c..(c + 1) * n];
                 let qc = &mut out.q[c * nr..(c + 1) * nr];
                 for i in 0..m {
                     let y = self.y[i * n + c];
-                    axpy(pc, &out.k[i * n..(i + 1) * n], -y);
+                    axpy(pc, &out.k[i * n + c..(i + 1) * n], -y);
                     axpy(qc, &out.ra[i * nr..(i + 1) * nr], y);
+                }
+            }
+            for c in 0..n {
+                for r in c + 1..n {
+                    out.p[r * n + c] = out.p[c * n + r];
                 }
             }
             // Velocity terms: −K b and R A⁻¹ b.

@@ -376,19 +376,26 @@ impl<'m> IaaSolver<'m> {
         let mut reactions = DMatrix::zeros(nr, nc);
         let mut com_acc = Vec::with_capacity(nc);
         let (p, q, jp) = (&response.p, &response.q, &response.jp);
+        // Reactions of the feet with enforced rows, gathered compactly and then placed.
+        let nq = 6 * response.feet_on.len();
+        let mut compact = vec![0.0; nq];
         for c in 0..nc {
             let ac = &mut acc.as_mut_slice()[c * n..(c + 1) * n];
-            let rc = &mut reactions.as_mut_slice()[c * nr..(c + 1) * nr];
+            compact.fill(0.0);
             let mut com = [0.0; 3];
             for &(k, v) in sparse.column(c) {
                 axpy(ac, &p[k * n..(k + 1) * n], v);
-                axpy(rc, &q[k * nr..(k + 1) * nr], v);
+                axpy(&mut compact, &q[k * nq..(k + 1) * nq], v);
                 axpy(&mut com, &jp[3 * k..3 * k + 3], v);
             }
             if with_velocity[c] {
                 axpy(ac, &response.acc_velocity, 1.0);
-                axpy(rc, &response.reaction_velocity, 1.0);
+                axpy(&mut compact, &response.reaction_velocity, 1.0);
                 axpy(&mut com, &response.com_velocity, 1.0);
+            }
+            let rc = &mut reactions.as_mut_slice()[c * nr..(c + 1) * nr];
+            for (slot, &f) in response.feet_on.iter().enumerate() {
+                rc[6 * f..6 * f + 6].copy_from_slice(&compact[6 * slot..6 * slot + 6]);
             }
             com_acc.push(Vector3::from(com));
         }

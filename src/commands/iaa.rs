@@ -419,7 +419,9 @@ pub fn joint_moment_model(model: &Model) -> Model {
     m
 }
 
-fn frame_loads(problem: &IaaProblem, data: &mut Data, row: usize) -> (Vec<AppliedLoad>, Vec<f64>) {
+/// The measured loads at a row's time (ground frame) and each one's force norm as OpenSim
+/// thresholds it. `d`: a workspace for the poses of loads expressed in a body frame.
+fn frame_loads(problem: &IaaProblem, d: &mut Data, row: usize) -> (Vec<AppliedLoad>, Vec<f64>) {
     let t = problem.kinematics.time[row];
     if problem
         .loads
@@ -427,13 +429,11 @@ fn frame_loads(problem: &IaaProblem, data: &mut Data, row: usize) -> (Vec<Applie
         .iter()
         .any(|c| c.force_frame != 0 || c.point_frame != 0 || c.point.is_none())
     {
-        dynamics::update_positions(&problem.model, data, &problem.kinematics.q[row]);
+        dynamics::update_positions(&problem.model, d, &problem.kinematics.q[row]);
     }
     let mut loads = Vec::new();
-    problem.loads.evaluate(t, data, &mut loads);
-    let norms = (0..problem.loads.channels.len())
-        .map(|i| problem.loads.force_at(i, t).norm())
-        .collect();
+    let mut norms = Vec::new();
+    problem.loads.evaluate(t, d, &mut loads, &mut norms);
     (loads, norms)
 }
 
@@ -474,21 +474,23 @@ struct FrameOut {
 }
 
 /// Solves the frames `range` (indices into `problem.rows`) with one solver.
-fn solve_range(
-    problem: &IaaProblem,
-    range: std::ops::Range<usize>,
-) -> Result<Vec<FrameOut>, Error> {
+/// One solver's share of a run: the contributor names and its frames.
+type RangeOut = (Vec<String>, Vec<FrameOut>);
+
+/// Solves the rows `range` with one solver.
+fn solve_range(problem: &IaaProblem, range: std::ops::Range<usize>) -> Result<RangeOut, Error> {
     let m = &problem.model;
     let mut solver = IaaSolver::new(
         m,
         problem.forces.actuators.clone(),
         problem.settings.clone(),
     )?;
-    let mut d = Data::new(m);
+    let names = solver.contributors.iter().map(|c| c.0.clone()).collect();
+    let mut poses = Data::new(m);
     let mut out = Vec::with_capacity(range.len());
     for i in range {
         let r = problem.rows[i];
-        let (loads, norms) = frame_loads(problem, &mut d, r);
+        let (loads, norms) = frame_loads(problem, &mut poses, r);
         let k = &problem.kinematics;
         let f = &problem.forces.values[i];
         let frame = solver
@@ -515,7 +517,7 @@ fn solve_range(
             actuator_generalized_force,
         });
     }
-    Ok(out)
+    Ok((names, out))
 }
 
 /// Runs the analysis over the problem's rows on one thread.
@@ -526,19 +528,10 @@ pub fn run_problem(problem: &IaaProblem) -> Result<IaaRun, Error> {
 /// Runs the analysis with the frames split over `threads` threads (each with its own solver
 /// and workspace; the model is shared). Results are in frame order whatever the thread count.
 pub fn run_problem_parallel(problem: &IaaProblem, threads: usize) -> Result<IaaRun, Error> {
-    let contributors = IaaSolver::new(
-        &problem.model,
-        problem.forces.actuators.clone(),
-        problem.settings.clone(),
-    )?
-    .contributors
-    .iter()
-    .map(|c| c.0.clone())
-    .collect();
     let n = problem.rows.len();
     let threads = threads.clamp(1, n.max(1));
     let chunk = n.div_ceil(threads);
-    let parts: Vec<Result<Vec<FrameOut>, Error>> = if threads == 1 {
+    let parts: Vec<Result<RangeOut, Error>> = if threads == 1 {
         vec![solve_range(problem, 0..n)]
     } else {
         std::thread::scope(|s| {
@@ -559,8 +552,9 @@ pub fn run_problem_parallel(problem: &IaaProblem, threads: usize) -> Result<IaaR
                 .collect()
         })
     };
+    let mut contributors = Vec::new();
     let mut run = IaaRun {
-        contributors,
+        contributors: Vec::new(),
         frames: Vec::with_capacity(n),
         loads: vec![],
         load_norms: vec![],
@@ -568,7 +562,9 @@ pub fn run_problem_parallel(problem: &IaaProblem, threads: usize) -> Result<IaaR
         actuator_generalized_force: vec![],
     };
     for part in parts {
-        for f in part? {
+        let (names, frames) = part?;
+        contributors = names;
+        for f in frames {
             run.frames.push(f.frame);
             run.inverse_dynamics.push(f.inverse_dynamics);
             run.loads.push(f.loads);
@@ -577,6 +573,7 @@ pub fn run_problem_parallel(problem: &IaaProblem, threads: usize) -> Result<IaaR
                 .push(f.actuator_generalized_force);
         }
     }
+    run.contributors = contributors;
     Ok(run)
 }
 

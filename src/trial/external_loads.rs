@@ -139,13 +139,23 @@ impl LoadSplines {
         eval3(&self.channels[i].force, t)
     }
 
-    /// All loads at time `t`, in ground. Needs the position stage of `data` (for loads
+    /// All loads at time `t`, in ground, and the norm of each force as given (in its own frame,
+    /// which is what OpenSim thresholds). Needs the position stage of `data` (for loads
     /// expressed in a body frame).
-    pub fn evaluate(&self, t: f64, data: &Data, out: &mut Vec<AppliedLoad>) {
+    pub fn evaluate(
+        &self,
+        t: f64,
+        data: &Data,
+        out: &mut Vec<AppliedLoad>,
+        force_norms: &mut Vec<f64>,
+    ) {
         out.clear();
+        force_norms.clear();
         for ch in &self.channels {
             let rot = |b: usize, v: Vector3<f64>| data.body_rotation[b] * v;
-            let force = rot(ch.force_frame, eval3(&ch.force, t));
+            let own = eval3(&ch.force, t);
+            force_norms.push(own.norm());
+            let force = rot(ch.force_frame, own);
             let torque = rot(ch.force_frame, eval3(&ch.torque, t));
             let point = match &ch.point {
                 Some(_) => {
