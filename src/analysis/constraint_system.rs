@@ -46,7 +46,8 @@ pub(crate) struct ConstraintSystem {
 /// A frame's constrained response: for a force column F, u̇ = P·F, the reactions (6 per foot
 /// with enforced rows, in `feet_on` order: force, moment about the foot's origin, ground) are
 /// Q·F and the COM acceleration J_com·P·F; a column that carries the velocity terms adds the
-/// `*_velocity` vectors. Column-major. Feet without enforced rows have zero reactions.
+/// `*_velocity` vectors. Column-major, except `jp` (3 rows of n). Feet without enforced rows
+/// have zero reactions.
 #[derive(Debug, Clone, Default)]
 pub(crate) struct Response {
     pub p: Vec<f64>,
@@ -283,13 +284,14 @@ impl ConstraintSystem {
                 axpy(&mut out.reaction_velocity, &out.ra[i * nr..(i + 1) * nr], b);
             }
         }
-        // J_com·P, column c from column c of P.
+        // J_com·P by rows: row i = Σ_r J_com(i, r)·(row r of P), and P is symmetric, so row r
+        // is its contiguous column r.
         reset(&mut out.jp, 3 * n);
         let js = j_com.as_slice();
-        for c in 0..n {
-            let jc = &mut out.jp[3 * c..3 * c + 3];
-            for (r, &prc) in out.p[c * n..(c + 1) * n].iter().enumerate() {
-                axpy(jc, &js[3 * r..3 * r + 3], prc);
+        for r in 0..n {
+            let pr = &out.p[r * n..(r + 1) * n];
+            for i in 0..3 {
+                axpy(&mut out.jp[i * n..(i + 1) * n], pr, js[3 * r + i]);
             }
         }
         let mut com = [c_com.x, c_com.y, c_com.z];

@@ -6,6 +6,7 @@ use nalgebra::{DMatrix, Vector3};
 use crate::dynamics::spatial::{force_at_point, spatial, SpatialForce};
 use crate::dynamics::Data;
 use crate::geometry::{path_geometry, PathScratch};
+use crate::model::path::PathPointKind;
 use crate::model::{Force, Model};
 use crate::trial::AppliedLoad;
 
@@ -24,10 +25,11 @@ pub fn actuator_columns(
     q: &[f64],
     actuators: &[usize],
     scratch: &mut PathScratch,
-    column: &mut [f64],
     out: &mut DMatrix<f64>,
 ) {
+    let n = out.nrows();
     for (j, &a) in actuators.iter().enumerate() {
+        let column = &mut out.as_mut_slice()[j * n..(j + 1) * n];
         column.fill(0.0);
         match &model.forces[a].force {
             Force::Muscle { path, .. } | Force::PathActuator { path, .. } => {
@@ -73,8 +75,51 @@ pub fn actuator_columns(
             }
             _ => unreachable!("actuators only"),
         }
-        out.column_mut(j).copy_from_slice(column);
     }
+}
+
+/// The coordinates on which actuator `a` (index into `Model::forces`) can apply generalized
+/// force, ascending: [`actuator_columns`] writes exact zeros everywhere else. A path or a torque
+/// pair acts on the chains of its bodies except their common root part, where its equal and
+/// opposite forces cancel exactly (see `path_geometry`); a moving path point adds its own
+/// coordinate.
+pub fn actuator_coordinates(model: &Model, data: &Data, a: usize) -> Vec<usize> {
+    let chains_minus_common = |bodies: &[usize]| -> Vec<usize> {
+        let chains: Vec<&Vec<usize>> = bodies.iter().map(|&b| &data.body_coordinates[b]).collect();
+        let common = chains
+            .iter()
+            .map(|c| {
+                c.iter()
+                    .zip(chains[0].iter())
+                    .take_while(|(x, y)| x == y)
+                    .count()
+            })
+            .min()
+            .unwrap_or(0);
+        chains
+            .iter()
+            .flat_map(|c| c[common..].iter().copied())
+            .collect()
+    };
+    let mut out = match &model.forces[a].force {
+        Force::Muscle { path, .. } | Force::PathActuator { path, .. } => {
+            let bodies: Vec<usize> = path.points.iter().map(|p| p.body).collect();
+            let mut k = chains_minus_common(&bodies);
+            for p in &path.points {
+                if let PathPointKind::Moving { coordinates, .. } = &p.kind {
+                    k.extend(coordinates.iter().flatten());
+                }
+            }
+            k
+        }
+        Force::CoordinateActuator { coordinate, .. } => vec![*coordinate],
+        Force::PointActuator { body, .. } => data.body_coordinates[*body].clone(),
+        Force::TorqueActuator { body_a, body_b, .. } => chains_minus_common(&[*body_a, *body_b]),
+        _ => unreachable!("actuators only"),
+    };
+    out.sort_unstable();
+    out.dedup();
+    out
 }
 
 /// Generalized force of measured external loads (force at its point plus free torque).

@@ -6,7 +6,9 @@ use nalgebra::{DMatrix, DVector, Vector3};
 
 use crate::analysis::constraint_system::{ConstraintSystem, Response};
 use crate::analysis::contact::{ContactModel, Equation, SwitchRule};
-use crate::analysis::generalized_forces::{actuator_columns, external_load_force};
+use crate::analysis::generalized_forces::{
+    actuator_columns, actuator_coordinates, external_load_force,
+};
 use crate::analysis::passive::{passive_elements, PassiveElement};
 use crate::dynamics::dense::axpy;
 use crate::dynamics::spatial::{angular, linear, Motion};
@@ -129,7 +131,8 @@ pub struct IaaSolver<'m> {
     vel_acc: Vec<Motion>,
     /// Locked coordinates (one lock row each).
     locked: Vec<usize>,
-    forces: DMatrix<f64>,
+    /// For each actuator, the coordinates its generalized force can reach.
+    actuator_coordinates: Vec<Vec<usize>>,
     minv: DMatrix<f64>,
     sparse: SparseColumns,
     system: ConstraintSystem,
@@ -164,6 +167,11 @@ impl<'m> IaaSolver<'m> {
             contributors.push(("external_loads".into(), ContributorKind::ExternalLoads));
         }
         let nc = contributors.len();
+        let data = Data::new(model);
+        let actuator_coordinates = actuators
+            .iter()
+            .map(|&a| actuator_coordinates(model, &data, a))
+            .collect();
         Ok(IaaSolver {
             model,
             settings,
@@ -171,7 +179,8 @@ impl<'m> IaaSolver<'m> {
             unit_columns: DMatrix::zeros(n, actuators.len()),
             actuators,
             contributors,
-            data: Data::new(model),
+            data,
+            actuator_coordinates,
             scratch: PathScratch::new(),
             column: vec![0.0; n],
             gravity: DVector::zeros(n),
@@ -179,13 +188,17 @@ impl<'m> IaaSolver<'m> {
             external: vec![0.0; n],
             vel_acc: vec![Motion::zeros(); model.bodies.len()],
             locked: (0..n).filter(|&k| model.coordinates[k].locked).collect(),
-            forces: DMatrix::zeros(n, nc),
             minv: DMatrix::zeros(n, n),
             sparse: SparseColumns::default(),
             system: ConstraintSystem::default(),
             response: Response::default(),
             with_velocity: vec![false; nc],
         })
+    }
+
+    /// The workspace, at the state of the last solved frame.
+    pub fn data(&self) -> &Data {
+        &self.data
     }
 
     pub fn settings(&self) -> &ContactSettings {
@@ -231,30 +244,33 @@ impl<'m> IaaSolver<'m> {
             input.q,
             &self.actuators,
             &mut self.scratch,
-            &mut self.column,
             &mut self.unit_columns,
         );
         if self.settings.model == ContactModel::None {
             external_load_force(d, input.loads, &mut self.external);
         }
 
-        // Contributors' generalized forces and whether they carry the velocity terms.
+        // Contributors' generalized forces, as their nonzeros, and whether they carry the
+        // velocity terms. An actuator's column is nonzero only on its coordinates (fixed by
+        // the model), so its entries are read there and nowhere else.
         let nc = self.contributors.len();
-        let forces = &mut self.forces;
         let with_velocity = &mut self.with_velocity;
+        let sparse = &mut self.sparse;
+        sparse.clear();
+        let unit = self.unit_columns.as_slice();
         for (c, (_, kind)) in self.contributors.iter().enumerate() {
-            let mut col = forces.column_mut(c);
             with_velocity[c] = matches!(kind, ContributorKind::Total | ContributorKind::Velocity);
             match *kind {
                 ContributorKind::Total => {
-                    col.copy_from(&self.gravity);
-                    col += &self.velocity;
-                    col.gemv(
-                        1.0,
-                        &self.unit_columns,
-                        &DVector::from_column_slice(input.actuator_forces),
-                        1.0,
-                    );
+                    let col = &mut self.column;
+                    for (k, x) in col.iter_mut().enumerate() {
+                        *x = self.gravity[k] + self.velocity[k];
+                    }
+                    for (j, &f) in input.actuator_forces.iter().enumerate() {
+                        for &k in &self.actuator_coordinates[j] {
+                            col[k] += unit[j * n + k] * f;
+                        }
+                    }
                     if self.settings.model == ContactModel::None {
                         for (x, e) in col.iter_mut().zip(&self.external) {
                             *x += e;
@@ -264,25 +280,28 @@ impl<'m> IaaSolver<'m> {
                         let k = p.coordinate();
                         col[k] += p.force(input.q[k], input.u[k]);
                     }
+                    sparse.push_dense(col);
                 }
                 ContributorKind::Actuator(j) => {
                     let f = input.actuator_forces[j];
-                    let r = &self.unit_columns.as_slice()[j * n..(j + 1) * n];
-                    for (x, r) in col.as_mut_slice().iter_mut().zip(r) {
-                        *x = r * f;
-                    }
+                    let r = &unit[j * n..(j + 1) * n];
+                    sparse.push_column(self.actuator_coordinates[j].iter().map(|&k| (k, r[k] * f)));
                 }
                 ContributorKind::Passive(j) => {
-                    col.fill(0.0);
                     let p = &self.passive[j].1;
                     let k = p.coordinate();
-                    col[k] = p.force(input.q[k], input.u[k]);
+                    sparse.push_column(std::iter::once((k, p.force(input.q[k], input.u[k]))));
                 }
-                ContributorKind::Gravity => col.copy_from(&self.gravity),
-                ContributorKind::Velocity => col.copy_from(&self.velocity),
-                ContributorKind::ExternalLoads => col.copy_from_slice(&self.external),
+                ContributorKind::Gravity => sparse.push_dense(self.gravity.as_slice()),
+                ContributorKind::Velocity => sparse.push_dense(self.velocity.as_slice()),
+                ContributorKind::ExternalLoads => sparse.push_dense(&self.external),
             }
         }
+        debug_assert!(self
+            .actuator_coordinates
+            .iter()
+            .enumerate()
+            .all(|(j, ks)| { (0..n).all(|k| ks.contains(&k) || unit[j * n + k] == 0.0) }));
 
         // Which feet are on, and where.
         let mut feet: Vec<FootContact> = Vec::new();
@@ -323,10 +342,6 @@ impl<'m> IaaSolver<'m> {
             .with_hint("check the model's masses and inertias")
         })?;
         let minv = &self.minv;
-        // The contributors' force columns are sparse (a muscle acts on the few coordinates its
-        // path crosses): keep their nonzeros.
-        let sparse = &mut self.sparse;
-        sparse.build(&self.forces);
 
         // The active set: OpenSim's unilateral conditions on the total solution, foot by foot,
         // re-solving after each foot. A system is rebuilt only when the set has changed.
@@ -386,7 +401,9 @@ impl<'m> IaaSolver<'m> {
             for &(k, v) in sparse.column(c) {
                 axpy(ac, &p[k * n..(k + 1) * n], v);
                 axpy(&mut compact, &q[k * nq..(k + 1) * nq], v);
-                axpy(&mut com, &jp[3 * k..3 * k + 3], v);
+                for (i, x) in com.iter_mut().enumerate() {
+                    *x += jp[i * n + k] * v;
+                }
             }
             if with_velocity[c] {
                 axpy(ac, &response.acc_velocity, 1.0);
@@ -440,7 +457,8 @@ fn com_jacobian(
     (j, c)
 }
 
-/// The nonzeros of each column of a matrix (reused across frames).
+/// The contributors' force columns by their (possibly) nonzero entries, rebuilt each frame in
+/// buffers reused across frames.
 #[derive(Debug, Clone, Default)]
 struct SparseColumns {
     entries: Vec<(usize, f64)>,
@@ -448,23 +466,21 @@ struct SparseColumns {
 }
 
 impl SparseColumns {
-    /// Keeps the nonzero entries. A muscle's generalized force is exactly zero on the coordinates
-    /// that move all of its bodies (the root's, for most muscles: see `path_geometry`), so its
-    /// column holds only the few joints it crosses.
-    fn build(&mut self, a: &DMatrix<f64>) {
+    fn clear(&mut self) {
         self.entries.clear();
         self.start.clear();
-        let n = a.nrows();
-        for c in 0..a.ncols() {
-            self.start.push(self.entries.len());
-            let col = &a.as_slice()[c * n..(c + 1) * n];
-            for (k, &v) in col.iter().enumerate() {
-                if v != 0.0 {
-                    self.entries.push((k, v));
-                }
-            }
-        }
+        self.start.push(0);
+    }
+
+    /// Appends a column given by its (coordinate, value) entries.
+    fn push_column(&mut self, entries: impl Iterator<Item = (usize, f64)>) {
+        self.entries.extend(entries);
         self.start.push(self.entries.len());
+    }
+
+    /// Appends a dense column.
+    fn push_dense(&mut self, col: &[f64]) {
+        self.push_column(col.iter().copied().enumerate());
     }
 
     fn column(&self, c: usize) -> &[(usize, f64)] {

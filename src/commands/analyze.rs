@@ -326,7 +326,6 @@ fn joints_spanned(problem: &IaaProblem) -> BTreeMap<String, Vec<String>> {
         &problem.kinematics.q[r0],
         &muscles,
         &mut PathScratch::new(),
-        &mut vec![0.0; n],
         &mut cols,
     );
     let mut out = BTreeMap::new();

@@ -420,21 +420,37 @@ pub fn joint_moment_model(model: &Model) -> Model {
 }
 
 /// The measured loads at a row's time (ground frame) and each one's force norm as OpenSim
-/// thresholds it. `d`: a workspace for the poses of loads expressed in a body frame.
-fn frame_loads(problem: &IaaProblem, d: &mut Data, row: usize) -> (Vec<AppliedLoad>, Vec<f64>) {
+/// thresholds it. `poses` (from [`load_poses`]) is the workspace for loads expressed in or
+/// applied at a body frame; without it only ground-frame loads exist, and `ground` (any
+/// workspace of the model: only its ground entries are read) serves.
+fn frame_loads(
+    problem: &IaaProblem,
+    poses: &mut Option<Data>,
+    ground: &Data,
+    row: usize,
+) -> (Vec<AppliedLoad>, Vec<f64>) {
     let t = problem.kinematics.time[row];
-    if problem
-        .loads
-        .channels
-        .iter()
-        .any(|c| c.force_frame != 0 || c.point_frame != 0 || c.point.is_none())
-    {
-        dynamics::update_positions(&problem.model, d, &problem.kinematics.q[row]);
-    }
+    let d = match poses {
+        Some(d) => {
+            dynamics::update_positions(&problem.model, d, &problem.kinematics.q[row]);
+            &*d
+        }
+        None => ground,
+    };
     let mut loads = Vec::new();
     let mut norms = Vec::new();
     problem.loads.evaluate(t, d, &mut loads, &mut norms);
     (loads, norms)
+}
+
+/// A pose workspace if some load is expressed in, or applied at the origin of, a body frame.
+fn load_poses(problem: &IaaProblem) -> Option<Data> {
+    problem
+        .loads
+        .channels
+        .iter()
+        .any(|c| c.force_frame != 0 || c.point_frame != 0 || c.point.is_none())
+        .then(|| Data::new(&problem.model))
 }
 
 /// τ = M·u̇ − G − V − Jᵀ·F_measured per analysed frame (OpenSim's InverseDynamicsSolver with
@@ -443,6 +459,7 @@ pub fn inverse_dynamics_with_loads(problem: &IaaProblem) -> Vec<DVector<f64>> {
     let m = &problem.model;
     let n = m.n_coordinates();
     let mut d = Data::new(m);
+    let mut poses = load_poses(problem);
     let mut ext = vec![0.0; n];
     let udot = problem
         .kinematics
@@ -453,7 +470,7 @@ pub fn inverse_dynamics_with_loads(problem: &IaaProblem) -> Vec<DVector<f64>> {
         .rows
         .iter()
         .map(|&r| {
-            let (loads, _) = frame_loads(problem, &mut d, r);
+            let (loads, _) = frame_loads(problem, &mut poses, &d, r);
             dynamics::update_positions(m, &mut d, &problem.kinematics.q[r]);
             dynamics::update_velocities(m, &mut d, &problem.kinematics.u[r]);
             let mut tau = DVector::zeros(n);
@@ -486,11 +503,11 @@ fn solve_range(problem: &IaaProblem, range: std::ops::Range<usize>) -> Result<Ra
         problem.settings.clone(),
     )?;
     let names = solver.contributors.iter().map(|c| c.0.clone()).collect();
-    let mut poses = Data::new(m);
+    let mut poses = load_poses(problem);
     let mut out = Vec::with_capacity(range.len());
     for i in range {
         let r = problem.rows[i];
-        let (loads, norms) = frame_loads(problem, &mut poses, r);
+        let (loads, norms) = frame_loads(problem, &mut poses, solver.data(), r);
         let k = &problem.kinematics;
         let f = &problem.forces.values[i];
         let frame = solver

@@ -57,7 +57,7 @@ pub struct Data {
     pub chain_order: Vec<usize>,
     /// `chain_common[r * n + c]`: length of the common root part of the chains of r and c.
     pub chain_common: Vec<usize>,
-    /// Scratch of the tree-sparse factorization (n × n; entry (k, j) for j on k's chain).
+    /// Scratch of the tree-sparse factorization: row k of L over k's chain positions.
     pub factor: DMatrix<f64>,
     /// Scratch: row k of L⁻¹ on k's chain, `factor_inverse[k * n + p]` for chain position p.
     pub factor_inverse: Vec<f64>,

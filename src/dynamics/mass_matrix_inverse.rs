@@ -28,33 +28,43 @@ pub fn mass_matrix_inverse(
         .map(|i| data.mass_matrix[(i, i)])
         .fold(0.0f64, f64::max);
     let tol = relative_tolerance * diag_max;
-    let h = &mut data.factor;
-    h.copy_from(&data.mass_matrix);
+    // Rows over chain positions: l[k·n + p] = H(k, chain_k[p]). The chain of an ancestor i at
+    // position p of k's chain is the prefix chain_k[..=p], so every update below runs over
+    // contiguous memory.
+    let l = data.factor.as_mut_slice();
+    for (k, chain) in data.coordinate_chain.iter().enumerate() {
+        for (p, &j) in chain.iter().enumerate() {
+            l[k * n + p] = data.mass_matrix[(k, j)];
+        }
+    }
 
-    // LTL, deepest coordinates first: afterwards h(k, j) = L(k, j) for j on k's chain.
-    // (h is column-major: h(i, j) = hs[j·n + i].)
-    let hs = h.as_mut_slice();
+    // LTL, deepest coordinates first: H(i, ·) −= L(k, i)·L(k, ·) on i's chain for every
+    // ancestor i of k; afterwards row k holds L(k, ·).
     for &k in data.chain_order.iter().rev() {
         let chain = &data.coordinate_chain[k];
-        let ancestors = &chain[..chain.len() - 1];
-        let d = hs[k * n + k];
+        let last = chain.len() - 1;
+        let (before, rest) = l.split_at_mut(k * n);
+        let (row, after) = rest.split_at_mut(n);
+        let d = row[last];
         if d.is_nan() || d <= tol {
             return Err(NotPositiveDefinite { pivot: k });
         }
         let lkk = d.sqrt();
-        hs[k * n + k] = lkk;
+        row[last] = lkk;
         let r = 1.0 / lkk;
-        for &i in ancestors {
-            hs[i * n + k] *= r;
+        for v in &mut row[..last] {
+            *v *= r;
         }
-        for (pi, &i) in ancestors.iter().enumerate() {
-            let hki = hs[i * n + k];
-            for &j in &ancestors[..=pi] {
-                hs[j * n + i] -= hki * hs[j * n + k];
-            }
+        for (pi, &i) in chain[..last].iter().enumerate() {
+            let li = if i < k {
+                &mut before[i * n..i * n + pi + 1]
+            } else {
+                &mut after[(i - k - 1) * n..(i - k - 1) * n + pi + 1]
+            };
+            axpy(li, &row[..=pi], -row[pi]);
         }
     }
-    let h = &data.factor;
+    let l = &data.factor.as_slice()[..];
 
     // X = L⁻¹ row by row, ancestors first: from Σ_j L(k, j) X(j, i) = δ_ki,
     // X(k, ·) = −(Σ_{j on k's chain above k} L(k, j) X(j, ·)) / L(k, k), X(k, k) = 1/L(k, k).
@@ -73,13 +83,13 @@ pub fn mass_matrix_inverse(
             } else {
                 &after[(j - k - 1) * n..(j - k - 1) * n + q + 1]
             };
-            axpy(&mut row[..=q], xj, h[(k, j)]);
+            axpy(&mut row[..=q], xj, l[k * n + q]);
         }
-        let r = -1.0 / h[(k, k)];
+        let r = -1.0 / l[k * n + last];
         for v in &mut row[..last] {
             *v *= r;
         }
-        row[last] = 1.0 / h[(k, k)];
+        row[last] = 1.0 / l[k * n + last];
     }
 
     // M⁻¹ = X Xᵀ: (r, c) is a dot product over the common root part of the two chains.
