@@ -64,7 +64,7 @@ pub fn mass_matrix_inverse(
             axpy(li, &row[..=pi], -row[pi]);
         }
     }
-    let l = &data.factor.as_slice()[..];
+    let l = data.factor.as_slice();
 
     // X = L⁻¹ row by row, ancestors first: from Σ_j L(k, j) X(j, i) = δ_ki,
     // X(k, ·) = −(Σ_{j on k's chain above k} L(k, j) X(j, ·)) / L(k, k), X(k, k) = 1/L(k, k).
