@@ -781,105 +781,159 @@ mod gcvspl {
         el / n as f64
     }
 
-    /// BANDET: LU decomposition of the band matrix `e(-m..m, n)` in place.
-    fn bandet(e: &mut Band, m: isize, n: isize) {
-        if m <= 0 {
-            return;
+    // SPLC and the routines it calls (BANDET, BANSOL, TRINV) run once per trial smoothing
+    // parameter (~70 times per fit) and dominate the cost of a fit. They are written here as
+    // steps on one column (or row) of the bands, working on the flat column-major storage with
+    // 0-based column numbers and unsigned offsets, but each step performs exactly the
+    // Fortran's floating-point operations in the Fortran's order, on the same values, so the
+    // results are bit-identical. `Work::splc` interleaves steps of routines that do not depend
+    // on each other (see there).
+    //
+    // Layout: in a band of half-width `m` (`e(-m..m, n)`, `2m + 1` rows) the centre of column
+    // `i` (0-based) is `ci = i*(2m + 1) + m` and, with `s = 2m`,
+    //   e(l, i)     is at `ci + l`        (l may be negative),
+    //   e(l, i + k) is at `ci + s*k + (l + k)`, so the anti-diagonal e(-k, i + k) is at
+    //                `ci + s*k` and e(k, i - k) at `ci - s*k`.
+    // Each step takes a sub-slice of the band around `ci`, so that when `m` is a compile-time
+    // constant (see `Work::splc`) all its offsets are constants and its loops unroll.
+    //
+    // The loops over columns are split into the edges, where a band is cut off by the first or
+    // the last column (the Fortran's `min(m, i-1)` / `min(m, n-i)`), and the interior, where
+    // that bound is `m` itself.
+
+    /// The interior `a..b` of `0..n` for a band of half-width `m`, where `min(m, i)` and
+    /// `min(m, n-1-i)` are both `m` (`a <= b`; empty when `n < 2m + 1`).
+    #[inline(always)]
+    fn interior(m: usize, n: usize) -> (usize, usize) {
+        let a = m.min(n);
+        (a, n.saturating_sub(m).max(a))
+    }
+
+    /// BANDET (LU decomposition of the band matrix `e(-m..m, n)` in place), the step for
+    /// column `i` (Fortran `i + 1`), with `mi = min(m, i)` and `lm = min(m, n-1-i)`. It
+    /// finalises `e(0..m, i)` (U) and `e(-l, i+l)` (L).
+    #[inline(always)]
+    fn bandet_col(e: &mut [f64], m: usize, i: usize, mi: usize, lm: usize) {
+        let s = 2 * m;
+        let ci = i * (s + 1) + m;
+        // e(k, i-k) for k <= mi up to e(-l, i+l) for l <= lm.
+        let w = &mut e[ci - s * mi..ci + s * lm + 1];
+        let c = s * mi; // e(0, i)
+        let mut di = w[c];
+        if mi >= 1 {
+            for k in 1..mi + 1 {
+                di -= w[c - k] * w[c - s * k]; // e(-k, i) * e(k, i-k)
+            }
+            w[c] = di;
         }
-        for i in 1..=n {
-            let mut di = e.get(0, i);
-            let mi = m.min(i - 1);
-            if mi >= 1 {
-                for k in 1..=mi {
-                    di -= e.get(-k, i) * e.get(k, i - k);
+        for l in 1..lm + 1 {
+            let mut dl = w[c + s * l]; // e(-l, i+l)
+            let km = (m - l).min(mi); // min(m-l, i)
+            if km >= 1 {
+                let mut du = w[c + l]; // e(l, i)
+                for k in 1..km + 1 {
+                    du -= w[c - k] * w[c + l - s * k]; // e(-k, i) * e(l+k, i-k)
+                    dl -= w[c + s * l - k] * w[c - s * k]; // e(-l-k, l+i) * e(k, i-k)
                 }
-                e.set(0, i, di);
+                w[c + l] = du;
             }
-            let lm = m.min(n - i);
-            if lm >= 1 {
-                for l in 1..=lm {
-                    let mut dl = e.get(-l, i + l);
-                    let km = (m - l).min(i - 1);
-                    if km >= 1 {
-                        let mut du = e.get(l, i);
-                        for k in 1..=km {
-                            du -= e.get(-k, i) * e.get(l + k, i - k);
-                            dl -= e.get(-l - k, l + i) * e.get(k, i - k);
-                        }
-                        e.set(l, i, du);
-                    }
-                    e.set(-l, i + l, dl / di);
-                }
-            }
+            w[c + s * l] = dl / di;
         }
     }
 
-    /// BANSOL: solves with the decomposed band matrix (m >= 1; one right-hand side).
-    fn bansol(e: &Band, y: &[f64], c: &mut [f64], m: isize, n: isize) {
-        let ci = |i: isize| (i - 1) as usize;
-        let nm1 = n - 1;
-        c[0] = y[0];
-        for i in 2..=n {
-            let mi = m.min(i - 1);
-            let mut d = at(y, i);
-            for l in 1..=mi {
-                d -= e.get(-l, i) * c[ci(i - l)];
-            }
-            c[ci(i)] = d;
+    /// BANSOL (solution with the decomposed band matrix, one right-hand side), forward step
+    /// for row `i`, `mi = min(m, i)`: `c(i) = y(i) - sum_l e(-l,i) c(i-l)`. (The Fortran's
+    /// `c(1) = y(1)` is this step with `mi = 0`.)
+    #[inline(always)]
+    fn bansol_fwd(e: &[f64], y: &[f64], c: &mut [f64], m: usize, i: usize, mi: usize) {
+        let ci = i * (2 * m + 1) + m;
+        let ew = &e[ci - mi..ci + 1];
+        let cw = &mut c[i - mi..i + 1];
+        let mut d = y[i];
+        for l in 1..mi + 1 {
+            d -= ew[mi - l] * cw[mi - l];
         }
-        c[ci(n)] /= e.get(0, n);
-        for i in (1..=nm1).rev() {
-            let mi = m.min(n - i);
-            let mut d = c[ci(i)];
-            for l in 1..=mi {
-                d -= e.get(l, i) * c[ci(i + l)];
+        cw[mi] = d;
+    }
+
+    /// BANSOL, backward step for row `i`, `mi = min(m, n-1-i)`:
+    /// `c(i) = (c(i) - sum_l e(l,i) c(i+l)) / e(0,i)`. (The Fortran's `c(n) = c(n) / e(0,n)`
+    /// is this step with `mi = 0`.)
+    #[inline(always)]
+    fn bansol_bwd(e: &[f64], c: &mut [f64], m: usize, i: usize, mi: usize) {
+        let ci = i * (2 * m + 1) + m;
+        let ew = &e[ci..ci + mi + 1];
+        let cw = &mut c[i..i + mi + 1];
+        let mut d = cw[0];
+        for l in 1..mi + 1 {
+            d -= ew[l] * cw[l];
+        }
+        cw[0] = d / ew[0];
+    }
+
+    /// TRINV (central bands of the inverse of the decomposed `e`, overwriting `e`), the step
+    /// for column `i < n-1`, `mi = min(m, n-1-i)`; the Fortran's first step, for column `n-1`,
+    /// is `e(0, n-1) = 1 / e(0, n-1)`. `un[k]` and `ln[k]` are the Fortran's scratch `e(k, n)`
+    /// and `e(-k, 1)`: entries outside the band, which nothing else reads (the Fortran zeroes
+    /// them at the end).
+    #[inline(always)]
+    fn trinv_col(e: &mut [f64], un: &mut [f64], ln: &mut [f64], m: usize, i: usize, mi: usize) {
+        let s = 2 * m;
+        let ci = i * (s + 1) + m;
+        // e(0, i) up to e(0, i+mi).
+        let w = &mut e[ci..ci + (s + 1) * mi + 1];
+        let un = &mut un[..mi + 1];
+        let ln = &mut ln[..mi + 1];
+        let mut dd = 1.0 / w[0];
+        for k in 1..mi + 1 {
+            un[k] = w[k] * dd; // e(k, n) = e(k, i) * dd
+            ln[k] = w[s * k]; // e(-k, 1) = e(-k, k+i)
+        }
+        dd += dd;
+        for j in (1..mi + 1).rev() {
+            let mut du = 0.0;
+            let mut dl = 0.0;
+            for k in 1..mi + 1 {
+                du -= un[k] * w[s * k + j]; // e(k, n) * e(j-k, i+k)
+                dl -= ln[k] * w[s * j + k]; // e(-k, 1) * e(k-j, i+j)
             }
-            c[ci(i)] = d / e.get(0, i);
+            w[j] = du; // e(j, i)
+            w[s * j] = dl; // e(-j, j+i)
+            dd -= un[j] * dl + ln[j] * du;
+        }
+        w[0] = dd / 2.0;
+    }
+
+    /// TRINV's trace of `b * e^-1`, the terms of column `i`: `sum_k b(k,i) * e(-k,k+i)` over
+    /// `k = -mn..=mp` (`mn = min(m, i)`, `mp = min(m, n-1-i)`), added to `dd` one by one.
+    #[inline(always)]
+    fn trace_col(b: &[f64], e: &[f64], m: usize, i: usize, mn: usize, mp: usize, dd: &mut f64) {
+        let s = 2 * m;
+        let ci = i * (s + 1) + m;
+        let bw = &b[ci - mn..ci + mp + 1];
+        let ew = &e[ci - s * mn..ci + s * mp + 1];
+        for t in 0..mn + mp + 1 {
+            *dd += bw[t] * ew[s * t];
         }
     }
 
-    /// TRINV: trace of `b * e^-1` using the central bands of the inverse of the decomposed `e`.
-    fn trinv(b: &Band, e: &mut Band, m: isize, n: isize) -> f64 {
-        e.set(0, n, 1.0 / e.get(0, n));
-        for i in (1..=n - 1).rev() {
-            let mi = m.min(n - i);
-            let mut dd = 1.0 / e.get(0, i);
-            for k in 1..=mi {
-                e.set(k, n, e.get(k, i) * dd);
-                e.set(-k, 1, e.get(-k, k + i));
-            }
-            dd += dd;
-            for j in (1..=mi).rev() {
-                let mut du = 0.0;
-                let mut dl = 0.0;
-                for k in 1..=mi {
-                    du -= e.get(k, n) * e.get(j - k, i + k);
-                    dl -= e.get(-k, 1) * e.get(k - j, i + j);
-                }
-                e.set(j, i, du);
-                e.set(-j, j + i, dl);
-                dd -= e.get(j, n) * dl + e.get(-j, 1) * du;
-            }
-            e.set(0, i, dd / 2.0);
+    /// SPLC's residual for row `i`: `-y(i) + sum_l b(l,i) c(i+l)` over `l = -mn..=mp`
+    /// (`mn = min(m-1, i)`, `mp = min(m-1, n-1-i)`), `b` being `(1-m..m-1, n)`.
+    #[inline(always)]
+    fn resid(b: &[f64], c: &[f64], y: &[f64], m: usize, i: usize, mn: usize, mp: usize) -> f64 {
+        let cb = i * (2 * m - 1) + (m - 1);
+        let bw = &b[cb - mn..cb + mp + 1];
+        let cw = &c[i - mn..i + mp + 1];
+        let mut dt = -y[i];
+        for t in 0..mn + mp + 1 {
+            dt += bw[t] * cw[t];
         }
-        let mut dd = 0.0;
-        for i in 1..=n {
-            let mn = -(m.min(i - 1));
-            let mp = m.min(n - i);
-            for k in mn..=mp {
-                dd += b.get(k, i) * e.get(-k, k + i);
-            }
-        }
-        for k in 1..=m {
-            e.set(k, n, 0.0);
-            e.set(-k, 1, 0.0);
-        }
-        dd
+        dt
     }
 
     struct Work<'a> {
-        m: isize,
-        n: isize,
+        m: usize,
+        n: usize,
         x: &'a [f64],
         y: &'a [f64],
         wx: Vec<f64>,
@@ -898,8 +952,32 @@ mod gcvspl {
     impl Work<'_> {
         /// SPLC: fits for smoothing parameter `p`; returns the criterion of mode `md`.
         fn splc(&mut self, p: f64) -> f64 {
+            // The same code, compiled with `m` a constant for the usual half-orders (2 for
+            // cubic splines) so that the band loops unroll.
+            match self.m {
+                1 => self.splc_m(1, p),
+                2 => self.splc_m(2, p),
+                3 => self.splc_m(3, p),
+                m => self.splc_m(m, p),
+            }
+        }
+
+        /// SPLC for half-order `m` (== `self.m`).
+        ///
+        /// The Fortran runs BANDET, BANSOL (forward, then backward), TRINV (a backward sweep,
+        /// then the trace) and the residual sum one after another. Each of them is one long
+        /// chain of dependent floating-point operations, so here they are interleaved where
+        /// one does not need the other's results (every value is still computed by the same
+        /// operations, in the same order, from the same inputs):
+        /// - BANSOL's forward step for row `i` needs the rows `i-m..i` of L, final once BANDET
+        ///   has done column `i-1`;
+        /// - BANSOL's backward step for row `i` reads U's column `i`, which TRINV's step for
+        ///   column `i` overwrites, so it goes first; neither uses the other's results;
+        /// - the trace and the residual sum are independent sums over the columns in order.
+        #[inline(always)]
+        fn splc_m(&mut self, m: usize, p: f64) -> f64 {
             const EPS: f64 = 1e-15;
-            let (m, n) = (self.m, self.n);
+            let n = self.n;
             let el = self.el;
             let mut dp = p;
             self.stat[4] = p;
@@ -912,33 +990,78 @@ mod gcvspl {
                 dp = 1.0 / (el * EPS);
                 self.stat[4] = dp;
             }
-            for i in 1..=n {
-                let km = -(m.min(i - 1));
-                let kp = m.min(n - i);
-                for l in km..=kp {
-                    let v = if l.abs() == m {
-                        dp * self.we.get(l, i)
-                    } else {
-                        self.b.get(l, i) + dp * self.we.get(l, i)
-                    };
-                    self.bwe.set(l, i, v);
-                }
-            }
-            bandet(&mut self.bwe, m, n);
-            bansol(&self.bwe, self.y, &mut self.c, m, n);
-            self.stat[3] = trinv(&self.we, &mut self.bwe, m, n) * dp;
-            let trn = self.stat[3] / n as f64;
+            let (b, we, y) = (&self.b.v[..], &self.we.v[..], self.y);
+            let (e, c) = (&mut self.bwe.v[..], &mut self.c[..]);
 
-            let mut esn = 0.0;
-            for i in 1..=n {
-                let mut dt = -at(self.y, i);
-                let km = -((m - 1).min(i - 1));
-                let kp = (m - 1).min(n - i);
-                for l in km..=kp {
-                    dt += self.b.get(l, i) * self.c[(i + l - 1) as usize];
+            // e = b + dp*we (b has no rows -m and m). The Fortran fills only the entries
+            // inside the matrix; the ones cut off in the first and last m columns are never
+            // read, so whole columns are filled here.
+            let r = 2 * m + 1;
+            for ((ei, wi), bi) in e
+                .chunks_exact_mut(r)
+                .zip(we.chunks_exact(r))
+                .zip(b.chunks_exact(r - 2))
+            {
+                ei[0] = dp * wi[0];
+                for l in 1..r - 1 {
+                    ei[l] = bi[l - 1] + dp * wi[l];
                 }
-                esn += dt * dt * at(&self.wx, i) * self.wy;
+                ei[r - 1] = dp * wi[r - 1];
             }
+
+            // BANDET, with BANSOL's forward steps.
+            let (ia, ib) = interior(m, n);
+            for i in 0..ia {
+                bandet_col(e, m, i, i, m.min(n - 1 - i));
+                bansol_fwd(e, y, c, m, i, i);
+            }
+            for i in ia..ib {
+                bandet_col(e, m, i, m, m);
+                bansol_fwd(e, y, c, m, i, m);
+            }
+            for i in ib..n {
+                bandet_col(e, m, i, m.min(i), n - 1 - i);
+                bansol_fwd(e, y, c, m, i, m.min(i));
+            }
+
+            // BANSOL's backward steps, with TRINV's backward sweep.
+            let mut un = [0.0; super::MAX_GCV_HALF_ORDER + 1];
+            let mut ln = [0.0; super::MAX_GCV_HALF_ORDER + 1];
+            bansol_bwd(e, c, m, n - 1, 0);
+            let cn = (n - 1) * r + m;
+            e[cn] = 1.0 / e[cn];
+            let nm = n.saturating_sub(m);
+            for i in (nm..n - 1).rev() {
+                bansol_bwd(e, c, m, i, n - 1 - i);
+                trinv_col(e, &mut un, &mut ln, m, i, n - 1 - i);
+            }
+            for i in (0..nm).rev() {
+                bansol_bwd(e, c, m, i, m);
+                trinv_col(e, &mut un, &mut ln, m, i, m);
+            }
+
+            // TRINV's trace, with the residual sum.
+            let (wx, wy) = (&self.wx[..], self.wy);
+            let mut dd = 0.0;
+            let mut esn = 0.0;
+            let m1 = m - 1;
+            for i in 0..ia {
+                trace_col(we, e, m, i, i, m.min(n - 1 - i), &mut dd);
+                let dt = resid(b, c, y, m, i, m1.min(i), m1.min(n - 1 - i));
+                esn += dt * dt * wx[i] * wy;
+            }
+            for i in ia..ib {
+                trace_col(we, e, m, i, m, m, &mut dd);
+                let dt = resid(b, c, y, m, i, m1, m1);
+                esn += dt * dt * wx[i] * wy;
+            }
+            for i in ib..n {
+                trace_col(we, e, m, i, m.min(i), n - 1 - i, &mut dd);
+                let dt = resid(b, c, y, m, i, m1.min(i), m1.min(n - 1 - i));
+                esn += dt * dt * wx[i] * wy;
+            }
+            self.stat[3] = dd * dp;
+            let trn = self.stat[3] / n as f64;
             esn /= n as f64; // n * k with k = 1 column
 
             self.stat[6] = esn / trn;
@@ -976,8 +1099,8 @@ mod gcvspl {
         let n = x.len() as isize;
         let nu = x.len();
         let mut w = Work {
-            m,
-            n,
+            m: half_order,
+            n: nu,
             x,
             y,
             wx: vec![1.0; nu],
