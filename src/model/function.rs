@@ -563,7 +563,10 @@ impl GcvSpline {
 
 /// A faithful port of the routines of Simbody's `gcvspl.cpp` (f2c translation of Woltring's
 /// GCVSPL.FOR, 1985/86) used by `SplineFitter` and `Spline`, for one data column with unit
-/// weights. Indices follow the Fortran (1-based) layout so the arithmetic order is unchanged.
+/// weights. BASIS, PREP, SPLDER and the search in `fit` keep the Fortran's 1-based indices;
+/// SPLC and its band routines use 0-based offsets (see the note before `interior`). Either way
+/// every floating-point operation and its order are the Fortran's, so the results are
+/// bit-identical to OpenSim's.
 mod gcvspl {
     /// Band matrix `A(lo..=hi, 1..=n)` stored column by column, as in the Fortran.
     struct Band {
@@ -809,66 +812,119 @@ mod gcvspl {
         (a, n.saturating_sub(m).max(a))
     }
 
+    /// SPLC's `e = b + dp*we`, column `j` (`b` has no rows -m and m). The Fortran fills only
+    /// the entries inside the matrix; the ones cut off in the first and last `m` columns are
+    /// never read, so whole columns are filled here.
+    #[inline(always)]
+    fn fill_col(e: &mut [f64], b: &[f64], we: &[f64], m: usize, j: usize, dp: f64) {
+        let r = 2 * m + 1;
+        let ej = &mut e[j * r..(j + 1) * r];
+        let wj = &we[j * r..(j + 1) * r];
+        let bj = &b[j * (r - 2)..(j + 1) * (r - 2)];
+        ej[0] = dp * wj[0];
+        for l in 1..r - 1 {
+            ej[l] = bj[l - 1] + dp * wj[l];
+        }
+        ej[r - 1] = dp * wj[r - 1];
+    }
+
     /// BANDET (LU decomposition of the band matrix `e(-m..m, n)` in place), the step for
     /// column `i` (Fortran `i + 1`), with `mi = min(m, i)` and `lm = min(m, n-1-i)`. It
     /// finalises `e(0..m, i)` (U) and `e(-l, i+l)` (L).
+    ///
+    /// `l1` is `e(-1, i)` (when `mi >= 1`), which the step for column `i-1` computed and
+    /// returned; the step returns `e(-1, i+1)` (when `lm >= 1`). The value is used from a
+    /// register rather than read back from `e`: the chain of divisions by the pivots runs
+    /// through it, and reading it back would add a store-to-load delay to every step.
     #[inline(always)]
-    fn bandet_col(e: &mut [f64], m: usize, i: usize, mi: usize, lm: usize) {
+    fn bandet_col(e: &mut [f64], m: usize, i: usize, mi: usize, lm: usize, l1: f64) -> f64 {
         let s = 2 * m;
         let ci = i * (s + 1) + m;
         // e(k, i-k) for k <= mi up to e(-l, i+l) for l <= lm.
         let w = &mut e[ci - s * mi..ci + s * lm + 1];
         let c = s * mi; // e(0, i)
+        debug_assert!(mi == 0 || w[c - 1].to_bits() == l1.to_bits());
+        // (The loops over k below take their k = 1 term, the one with e(-1, i) = l1, first.)
         let mut di = w[c];
         if mi >= 1 {
-            for k in 1..mi + 1 {
+            di -= l1 * w[c - s];
+            for k in 2..mi + 1 {
                 di -= w[c - k] * w[c - s * k]; // e(-k, i) * e(k, i-k)
             }
             w[c] = di;
         }
+        let mut l1_next = 0.0;
         for l in 1..lm + 1 {
             let mut dl = w[c + s * l]; // e(-l, i+l)
             let km = (m - l).min(mi); // min(m-l, i)
             if km >= 1 {
                 let mut du = w[c + l]; // e(l, i)
-                for k in 1..km + 1 {
+                du -= l1 * w[c + l - s];
+                dl -= w[c + s * l - 1] * w[c - s];
+                for k in 2..km + 1 {
                     du -= w[c - k] * w[c + l - s * k]; // e(-k, i) * e(l+k, i-k)
                     dl -= w[c + s * l - k] * w[c - s * k]; // e(-l-k, l+i) * e(k, i-k)
                 }
                 w[c + l] = du;
             }
-            w[c + s * l] = dl / di;
+            let v = dl / di;
+            w[c + s * l] = v;
+            if l == 1 {
+                l1_next = v;
+            }
         }
+        l1_next
     }
 
     /// BANSOL (solution with the decomposed band matrix, one right-hand side), forward step
     /// for row `i`, `mi = min(m, i)`: `c(i) = y(i) - sum_l e(-l,i) c(i-l)`. (The Fortran's
-    /// `c(1) = y(1)` is this step with `mi = 0`.)
+    /// `c(1) = y(1)` is this step with `mi = 0`.) `c1` is `c(i-1)`, the previous step's
+    /// result, used from a register as in `bandet_col`; returns `c(i)`.
     #[inline(always)]
-    fn bansol_fwd(e: &[f64], y: &[f64], c: &mut [f64], m: usize, i: usize, mi: usize) {
+    fn bansol_fwd(
+        e: &[f64],
+        y: &[f64],
+        c: &mut [f64],
+        m: usize,
+        i: usize,
+        mi: usize,
+        c1: f64,
+    ) -> f64 {
         let ci = i * (2 * m + 1) + m;
         let ew = &e[ci - mi..ci + 1];
         let cw = &mut c[i - mi..i + 1];
+        debug_assert!(mi == 0 || cw[mi - 1].to_bits() == c1.to_bits());
         let mut d = y[i];
-        for l in 1..mi + 1 {
+        if mi >= 1 {
+            d -= ew[mi - 1] * c1;
+        }
+        for l in 2..mi + 1 {
             d -= ew[mi - l] * cw[mi - l];
         }
         cw[mi] = d;
+        d
     }
 
     /// BANSOL, backward step for row `i`, `mi = min(m, n-1-i)`:
     /// `c(i) = (c(i) - sum_l e(l,i) c(i+l)) / e(0,i)`. (The Fortran's `c(n) = c(n) / e(0,n)`
-    /// is this step with `mi = 0`.)
+    /// is this step with `mi = 0`.) `c1` is `c(i+1)`, the previous step's result, used from a
+    /// register as in `bandet_col`; returns `c(i)`.
     #[inline(always)]
-    fn bansol_bwd(e: &[f64], c: &mut [f64], m: usize, i: usize, mi: usize) {
+    fn bansol_bwd(e: &[f64], c: &mut [f64], m: usize, i: usize, mi: usize, c1: f64) -> f64 {
         let ci = i * (2 * m + 1) + m;
         let ew = &e[ci..ci + mi + 1];
         let cw = &mut c[i..i + mi + 1];
+        debug_assert!(mi == 0 || cw[1].to_bits() == c1.to_bits());
         let mut d = cw[0];
-        for l in 1..mi + 1 {
+        if mi >= 1 {
+            d -= ew[1] * c1;
+        }
+        for l in 2..mi + 1 {
             d -= ew[l] * cw[l];
         }
-        cw[0] = d / ew[0];
+        let v = d / ew[0];
+        cw[0] = v;
+        v
     }
 
     /// TRINV (central bands of the inverse of the decomposed `e`, overwriting `e`), the step
@@ -876,14 +932,26 @@ mod gcvspl {
     /// is `e(0, n-1) = 1 / e(0, n-1)`. `un[k]` and `ln[k]` are the Fortran's scratch `e(k, n)`
     /// and `e(-k, 1)`: entries outside the band, which nothing else reads (the Fortran zeroes
     /// them at the end).
+    ///
+    /// `d1` is the new `e(0, i+1)`, which the previous step computed and returned; the step
+    /// returns the new `e(0, i)`. As in `bandet_col`, the value is used from a register.
     #[inline(always)]
-    fn trinv_col(e: &mut [f64], un: &mut [f64], ln: &mut [f64], m: usize, i: usize, mi: usize) {
+    fn trinv_col(
+        e: &mut [f64],
+        un: &mut [f64],
+        ln: &mut [f64],
+        m: usize,
+        i: usize,
+        mi: usize,
+        d1: f64,
+    ) -> f64 {
         let s = 2 * m;
         let ci = i * (s + 1) + m;
         // e(0, i) up to e(0, i+mi).
         let w = &mut e[ci..ci + (s + 1) * mi + 1];
         let un = &mut un[..mi + 1];
         let ln = &mut ln[..mi + 1];
+        debug_assert!(w[s + 1].to_bits() == d1.to_bits());
         let mut dd = 1.0 / w[0];
         for k in 1..mi + 1 {
             un[k] = w[k] * dd; // e(k, n) = e(k, i) * dd
@@ -891,9 +959,17 @@ mod gcvspl {
         }
         dd += dd;
         for j in (1..mi + 1).rev() {
+            // The k = 1 terms first: e(j-1, i+1) and e(1-j, i+j) are e(0, i+1) = d1 for j = 1.
+            let (up1, lo1) = if j == 1 {
+                (d1, d1)
+            } else {
+                (w[s + j], w[s * j + 1])
+            };
             let mut du = 0.0;
             let mut dl = 0.0;
-            for k in 1..mi + 1 {
+            du -= un[1] * up1;
+            dl -= ln[1] * lo1;
+            for k in 2..mi + 1 {
                 du -= un[k] * w[s * k + j]; // e(k, n) * e(j-k, i+k)
                 dl -= ln[k] * w[s * j + k]; // e(-k, 1) * e(k-j, i+j)
             }
@@ -901,7 +977,9 @@ mod gcvspl {
             w[s * j] = dl; // e(-j, j+i)
             dd -= un[j] * dl + ln[j] * du;
         }
-        w[0] = dd / 2.0;
+        let v = dd / 2.0;
+        w[0] = v;
+        v
     }
 
     /// TRINV's trace of `b * e^-1`, the terms of column `i`: `sum_k b(k,i) * e(-k,k+i)` over
@@ -964,16 +1042,22 @@ mod gcvspl {
 
         /// SPLC for half-order `m` (== `self.m`).
         ///
-        /// The Fortran runs BANDET, BANSOL (forward, then backward), TRINV (a backward sweep,
-        /// then the trace) and the residual sum one after another. Each of them is one long
-        /// chain of dependent floating-point operations, so here they are interleaved where
-        /// one does not need the other's results (every value is still computed by the same
-        /// operations, in the same order, from the same inputs):
-        /// - BANSOL's forward step for row `i` needs the rows `i-m..i` of L, final once BANDET
-        ///   has done column `i-1`;
+        /// The Fortran fills `e = b + dp*we`, then runs BANDET, BANSOL (forward, then
+        /// backward), TRINV (a backward sweep, then the trace) and the residual sum one after
+        /// another. Each of them is one long chain of dependent floating-point operations
+        /// (with divisions in BANDET and BANSOL), so here they are interleaved where one does
+        /// not need the other's results; every value is still computed by the same
+        /// operations, in the same order, from the same inputs:
+        /// - column `j` of `e` is filled just before BANDET's step for column `j-m`, the
+        ///   first to touch it;
+        /// - BANSOL's forward step for row `i` reads `e(-l, i)` (`l = 1..m`, row `i` of L),
+        ///   final once BANDET has done column `i-1`;
         /// - BANSOL's backward step for row `i` reads U's column `i`, which TRINV's step for
         ///   column `i` overwrites, so it goes first; neither uses the other's results;
         /// - the trace and the residual sum are independent sums over the columns in order.
+        ///
+        /// The value on which each step's chain waits for the previous step is passed from
+        /// step to step in a register (`l1`, `c1`, `d1`; see `bandet_col`).
         #[inline(always)]
         fn splc_m(&mut self, m: usize, p: f64) -> f64 {
             const EPS: f64 = 1e-15;
@@ -993,51 +1077,47 @@ mod gcvspl {
             let (b, we, y) = (&self.b.v[..], &self.we.v[..], self.y);
             let (e, c) = (&mut self.bwe.v[..], &mut self.c[..]);
 
-            // e = b + dp*we (b has no rows -m and m). The Fortran fills only the entries
-            // inside the matrix; the ones cut off in the first and last m columns are never
-            // read, so whole columns are filled here.
-            let r = 2 * m + 1;
-            for ((ei, wi), bi) in e
-                .chunks_exact_mut(r)
-                .zip(we.chunks_exact(r))
-                .zip(b.chunks_exact(r - 2))
-            {
-                ei[0] = dp * wi[0];
-                for l in 1..r - 1 {
-                    ei[l] = bi[l - 1] + dp * wi[l];
-                }
-                ei[r - 1] = dp * wi[r - 1];
-            }
-
-            // BANDET, with BANSOL's forward steps.
+            // BANDET, with BANSOL's forward steps (`l1` = e(-1, i), `c1` = c(i-1)).
+            // BANDET's step for column i reads and writes the columns up to i+m, so column
+            // i+m of e = b + dp*we is filled just before it.
             let (ia, ib) = interior(m, n);
+            let (mut l1, mut c1) = (0.0, 0.0);
+            for j in 0..m.min(n) {
+                fill_col(e, b, we, m, j, dp);
+            }
             for i in 0..ia {
-                bandet_col(e, m, i, i, m.min(n - 1 - i));
-                bansol_fwd(e, y, c, m, i, i);
+                if i + m < n {
+                    fill_col(e, b, we, m, i + m, dp);
+                }
+                l1 = bandet_col(e, m, i, i, m.min(n - 1 - i), l1);
+                c1 = bansol_fwd(e, y, c, m, i, i, c1);
             }
             for i in ia..ib {
-                bandet_col(e, m, i, m, m);
-                bansol_fwd(e, y, c, m, i, m);
+                fill_col(e, b, we, m, i + m, dp);
+                l1 = bandet_col(e, m, i, m, m, l1);
+                c1 = bansol_fwd(e, y, c, m, i, m, c1);
             }
             for i in ib..n {
-                bandet_col(e, m, i, m.min(i), n - 1 - i);
-                bansol_fwd(e, y, c, m, i, m.min(i));
+                l1 = bandet_col(e, m, i, m.min(i), n - 1 - i, l1);
+                c1 = bansol_fwd(e, y, c, m, i, m.min(i), c1);
             }
 
-            // BANSOL's backward steps, with TRINV's backward sweep.
+            // BANSOL's backward steps, with TRINV's backward sweep (`c1` = c(i+1),
+            // `d1` = e(0, i+1)).
             let mut un = [0.0; super::MAX_GCV_HALF_ORDER + 1];
             let mut ln = [0.0; super::MAX_GCV_HALF_ORDER + 1];
-            bansol_bwd(e, c, m, n - 1, 0);
-            let cn = (n - 1) * r + m;
-            e[cn] = 1.0 / e[cn];
+            let mut c1 = bansol_bwd(e, c, m, n - 1, 0, 0.0);
+            let cn = (n - 1) * (2 * m + 1) + m;
+            let mut d1 = 1.0 / e[cn];
+            e[cn] = d1;
             let nm = n.saturating_sub(m);
             for i in (nm..n - 1).rev() {
-                bansol_bwd(e, c, m, i, n - 1 - i);
-                trinv_col(e, &mut un, &mut ln, m, i, n - 1 - i);
+                c1 = bansol_bwd(e, c, m, i, n - 1 - i, c1);
+                d1 = trinv_col(e, &mut un, &mut ln, m, i, n - 1 - i, d1);
             }
             for i in (0..nm).rev() {
-                bansol_bwd(e, c, m, i, m);
-                trinv_col(e, &mut un, &mut ln, m, i, m);
+                c1 = bansol_bwd(e, c, m, i, m, c1);
+                d1 = trinv_col(e, &mut un, &mut ln, m, i, m, d1);
             }
 
             // TRINV's trace, with the residual sum.
