@@ -563,7 +563,10 @@ impl GcvSpline {
 
 /// A faithful port of the routines of Simbody's `gcvspl.cpp` (f2c translation of Woltring's
 /// GCVSPL.FOR, 1985/86) used by `SplineFitter` and `Spline`, for one data column with unit
-/// weights. Indices follow the Fortran (1-based) layout so the arithmetic order is unchanged.
+/// weights. BASIS, PREP, SPLDER and the search in `fit` keep the Fortran's 1-based indices;
+/// SPLC and its band routines use 0-based offsets (see the note before `interior`). Either way
+/// every floating-point operation and its order are the Fortran's, so the results are
+/// bit-identical to OpenSim's.
 mod gcvspl {
     /// Band matrix `A(lo..=hi, 1..=n)` stored column by column, as in the Fortran.
     struct Band {
@@ -781,105 +784,234 @@ mod gcvspl {
         el / n as f64
     }
 
-    /// BANDET: LU decomposition of the band matrix `e(-m..m, n)` in place.
-    fn bandet(e: &mut Band, m: isize, n: isize) {
-        if m <= 0 {
-            return;
+    // SPLC and the routines it calls (BANDET, BANSOL, TRINV) run once per trial smoothing
+    // parameter (~70 times per fit) and dominate the cost of a fit. They are written here as
+    // steps on one column (or row) of the bands, working on the flat column-major storage with
+    // 0-based column numbers and unsigned offsets, but each step performs exactly the
+    // Fortran's floating-point operations in the Fortran's order, on the same values, so the
+    // results are bit-identical. `Work::splc` interleaves steps of routines that do not depend
+    // on each other (see there).
+    //
+    // Layout: in a band of half-width `m` (`e(-m..m, n)`, `2m + 1` rows) the centre of column
+    // `i` (0-based) is `ci = i*(2m + 1) + m` and, with `s = 2m`,
+    //   e(l, i)     is at `ci + l`        (l may be negative),
+    //   e(l, i + k) is at `ci + s*k + (l + k)`, so the anti-diagonal e(-k, i + k) is at
+    //                `ci + s*k` and e(k, i - k) at `ci - s*k`.
+    // Each step takes a sub-slice of the band around `ci`, so that when `m` is a compile-time
+    // constant (see `Work::splc`) all its offsets are constants and its loops unroll.
+    //
+    // The loops over columns are split into the edges, where a band is cut off by the first or
+    // the last column (the Fortran's `min(m, i-1)` / `min(m, n-i)`), and the interior, where
+    // that bound is `m` itself.
+
+    /// The interior `a..b` of `0..n` for a band of half-width `m`, where `min(m, i)` and
+    /// `min(m, n-1-i)` are both `m` (`a <= b`; empty when `n < 2m + 1`).
+    #[inline(always)]
+    fn interior(m: usize, n: usize) -> (usize, usize) {
+        let a = m.min(n);
+        (a, n.saturating_sub(m).max(a))
+    }
+
+    /// SPLC's `e = b + dp*we`, column `j` (`b` has no rows -m and m). The Fortran fills only
+    /// the entries inside the matrix; the ones cut off in the first and last `m` columns are
+    /// never read, so whole columns are filled here.
+    #[inline(always)]
+    fn fill_col(e: &mut [f64], b: &[f64], we: &[f64], m: usize, j: usize, dp: f64) {
+        let r = 2 * m + 1;
+        let ej = &mut e[j * r..(j + 1) * r];
+        let wj = &we[j * r..(j + 1) * r];
+        let bj = &b[j * (r - 2)..(j + 1) * (r - 2)];
+        ej[0] = dp * wj[0];
+        for l in 1..r - 1 {
+            ej[l] = bj[l - 1] + dp * wj[l];
         }
-        for i in 1..=n {
-            let mut di = e.get(0, i);
-            let mi = m.min(i - 1);
-            if mi >= 1 {
-                for k in 1..=mi {
-                    di -= e.get(-k, i) * e.get(k, i - k);
-                }
-                e.set(0, i, di);
+        ej[r - 1] = dp * wj[r - 1];
+    }
+
+    /// BANDET (LU decomposition of the band matrix `e(-m..m, n)` in place), the step for
+    /// column `i` (Fortran `i + 1`), with `mi = min(m, i)` and `lm = min(m, n-1-i)`. It
+    /// finalises `e(0..m, i)` (U) and `e(-l, i+l)` (L).
+    ///
+    /// `l1` is `e(-1, i)` (when `mi >= 1`), which the step for column `i-1` computed and
+    /// returned; the step returns `e(-1, i+1)` (when `lm >= 1`). The value is used from a
+    /// register rather than read back from `e`: the chain of divisions by the pivots runs
+    /// through it, and reading it back would add a store-to-load delay to every step.
+    #[inline(always)]
+    fn bandet_col(e: &mut [f64], m: usize, i: usize, mi: usize, lm: usize, l1: f64) -> f64 {
+        let s = 2 * m;
+        let ci = i * (s + 1) + m;
+        // e(k, i-k) for k <= mi up to e(-l, i+l) for l <= lm.
+        let w = &mut e[ci - s * mi..ci + s * lm + 1];
+        let c = s * mi; // e(0, i)
+        debug_assert!(mi == 0 || w[c - 1].to_bits() == l1.to_bits());
+        // (The loops over k below take their k = 1 term, the one with e(-1, i) = l1, first.)
+        let mut di = w[c];
+        if mi >= 1 {
+            di -= l1 * w[c - s];
+            for k in 2..mi + 1 {
+                di -= w[c - k] * w[c - s * k]; // e(-k, i) * e(k, i-k)
             }
-            let lm = m.min(n - i);
-            if lm >= 1 {
-                for l in 1..=lm {
-                    let mut dl = e.get(-l, i + l);
-                    let km = (m - l).min(i - 1);
-                    if km >= 1 {
-                        let mut du = e.get(l, i);
-                        for k in 1..=km {
-                            du -= e.get(-k, i) * e.get(l + k, i - k);
-                            dl -= e.get(-l - k, l + i) * e.get(k, i - k);
-                        }
-                        e.set(l, i, du);
-                    }
-                    e.set(-l, i + l, dl / di);
+            w[c] = di;
+        }
+        let mut l1_next = 0.0;
+        for l in 1..lm + 1 {
+            let mut dl = w[c + s * l]; // e(-l, i+l)
+            let km = (m - l).min(mi); // min(m-l, i)
+            if km >= 1 {
+                let mut du = w[c + l]; // e(l, i)
+                du -= l1 * w[c + l - s];
+                dl -= w[c + s * l - 1] * w[c - s];
+                for k in 2..km + 1 {
+                    du -= w[c - k] * w[c + l - s * k]; // e(-k, i) * e(l+k, i-k)
+                    dl -= w[c + s * l - k] * w[c - s * k]; // e(-l-k, l+i) * e(k, i-k)
                 }
+                w[c + l] = du;
             }
+            let v = dl / di;
+            w[c + s * l] = v;
+            if l == 1 {
+                l1_next = v;
+            }
+        }
+        l1_next
+    }
+
+    /// BANSOL (solution with the decomposed band matrix, one right-hand side), forward step
+    /// for row `i`, `mi = min(m, i)`: `c(i) = y(i) - sum_l e(-l,i) c(i-l)`. (The Fortran's
+    /// `c(1) = y(1)` is this step with `mi = 0`.) `c1` is `c(i-1)`, the previous step's
+    /// result, used from a register as in `bandet_col`; returns `c(i)`.
+    #[inline(always)]
+    fn bansol_fwd(
+        e: &[f64],
+        y: &[f64],
+        c: &mut [f64],
+        m: usize,
+        i: usize,
+        mi: usize,
+        c1: f64,
+    ) -> f64 {
+        let ci = i * (2 * m + 1) + m;
+        let ew = &e[ci - mi..ci + 1];
+        let cw = &mut c[i - mi..i + 1];
+        debug_assert!(mi == 0 || cw[mi - 1].to_bits() == c1.to_bits());
+        let mut d = y[i];
+        if mi >= 1 {
+            d -= ew[mi - 1] * c1;
+        }
+        for l in 2..mi + 1 {
+            d -= ew[mi - l] * cw[mi - l];
+        }
+        cw[mi] = d;
+        d
+    }
+
+    /// BANSOL, backward step for row `i`, `mi = min(m, n-1-i)`:
+    /// `c(i) = (c(i) - sum_l e(l,i) c(i+l)) / e(0,i)`. (The Fortran's `c(n) = c(n) / e(0,n)`
+    /// is this step with `mi = 0`.) `c1` is `c(i+1)`, the previous step's result, used from a
+    /// register as in `bandet_col`; returns `c(i)`.
+    #[inline(always)]
+    fn bansol_bwd(e: &[f64], c: &mut [f64], m: usize, i: usize, mi: usize, c1: f64) -> f64 {
+        let ci = i * (2 * m + 1) + m;
+        let ew = &e[ci..ci + mi + 1];
+        let cw = &mut c[i..i + mi + 1];
+        debug_assert!(mi == 0 || cw[1].to_bits() == c1.to_bits());
+        let mut d = cw[0];
+        if mi >= 1 {
+            d -= ew[1] * c1;
+        }
+        for l in 2..mi + 1 {
+            d -= ew[l] * cw[l];
+        }
+        let v = d / ew[0];
+        cw[0] = v;
+        v
+    }
+
+    /// TRINV (central bands of the inverse of the decomposed `e`, overwriting `e`), the step
+    /// for column `i < n-1`, `mi = min(m, n-1-i)`; the Fortran's first step, for column `n-1`,
+    /// is `e(0, n-1) = 1 / e(0, n-1)`. `un[k]` and `ln[k]` are the Fortran's scratch `e(k, n)`
+    /// and `e(-k, 1)`: entries outside the band, which nothing else reads (the Fortran zeroes
+    /// them at the end).
+    ///
+    /// `d1` is the new `e(0, i+1)`, which the previous step computed and returned; the step
+    /// returns the new `e(0, i)`. As in `bandet_col`, the value is used from a register.
+    #[inline(always)]
+    fn trinv_col(
+        e: &mut [f64],
+        un: &mut [f64],
+        ln: &mut [f64],
+        m: usize,
+        i: usize,
+        mi: usize,
+        d1: f64,
+    ) -> f64 {
+        let s = 2 * m;
+        let ci = i * (s + 1) + m;
+        // e(0, i) up to e(0, i+mi).
+        let w = &mut e[ci..ci + (s + 1) * mi + 1];
+        let un = &mut un[..mi + 1];
+        let ln = &mut ln[..mi + 1];
+        debug_assert!(w[s + 1].to_bits() == d1.to_bits());
+        let mut dd = 1.0 / w[0];
+        for k in 1..mi + 1 {
+            un[k] = w[k] * dd; // e(k, n) = e(k, i) * dd
+            ln[k] = w[s * k]; // e(-k, 1) = e(-k, k+i)
+        }
+        dd += dd;
+        for j in (1..mi + 1).rev() {
+            // The k = 1 terms first: e(j-1, i+1) and e(1-j, i+j) are e(0, i+1) = d1 for j = 1.
+            let (up1, lo1) = if j == 1 {
+                (d1, d1)
+            } else {
+                (w[s + j], w[s * j + 1])
+            };
+            let mut du = 0.0;
+            let mut dl = 0.0;
+            du -= un[1] * up1;
+            dl -= ln[1] * lo1;
+            for k in 2..mi + 1 {
+                du -= un[k] * w[s * k + j]; // e(k, n) * e(j-k, i+k)
+                dl -= ln[k] * w[s * j + k]; // e(-k, 1) * e(k-j, i+j)
+            }
+            w[j] = du; // e(j, i)
+            w[s * j] = dl; // e(-j, j+i)
+            dd -= un[j] * dl + ln[j] * du;
+        }
+        let v = dd / 2.0;
+        w[0] = v;
+        v
+    }
+
+    /// TRINV's trace of `b * e^-1`, the terms of column `i`: `sum_k b(k,i) * e(-k,k+i)` over
+    /// `k = -mn..=mp` (`mn = min(m, i)`, `mp = min(m, n-1-i)`), added to `dd` one by one.
+    #[inline(always)]
+    fn trace_col(b: &[f64], e: &[f64], m: usize, i: usize, mn: usize, mp: usize, dd: &mut f64) {
+        let s = 2 * m;
+        let ci = i * (s + 1) + m;
+        let bw = &b[ci - mn..ci + mp + 1];
+        let ew = &e[ci - s * mn..ci + s * mp + 1];
+        for t in 0..mn + mp + 1 {
+            *dd += bw[t] * ew[s * t];
         }
     }
 
-    /// BANSOL: solves with the decomposed band matrix (m >= 1; one right-hand side).
-    fn bansol(e: &Band, y: &[f64], c: &mut [f64], m: isize, n: isize) {
-        let ci = |i: isize| (i - 1) as usize;
-        let nm1 = n - 1;
-        c[0] = y[0];
-        for i in 2..=n {
-            let mi = m.min(i - 1);
-            let mut d = at(y, i);
-            for l in 1..=mi {
-                d -= e.get(-l, i) * c[ci(i - l)];
-            }
-            c[ci(i)] = d;
+    /// SPLC's residual for row `i`: `-y(i) + sum_l b(l,i) c(i+l)` over `l = -mn..=mp`
+    /// (`mn = min(m-1, i)`, `mp = min(m-1, n-1-i)`), `b` being `(1-m..m-1, n)`.
+    #[inline(always)]
+    fn resid(b: &[f64], c: &[f64], y: &[f64], m: usize, i: usize, mn: usize, mp: usize) -> f64 {
+        let cb = i * (2 * m - 1) + (m - 1);
+        let bw = &b[cb - mn..cb + mp + 1];
+        let cw = &c[i - mn..i + mp + 1];
+        let mut dt = -y[i];
+        for t in 0..mn + mp + 1 {
+            dt += bw[t] * cw[t];
         }
-        c[ci(n)] /= e.get(0, n);
-        for i in (1..=nm1).rev() {
-            let mi = m.min(n - i);
-            let mut d = c[ci(i)];
-            for l in 1..=mi {
-                d -= e.get(l, i) * c[ci(i + l)];
-            }
-            c[ci(i)] = d / e.get(0, i);
-        }
-    }
-
-    /// TRINV: trace of `b * e^-1` using the central bands of the inverse of the decomposed `e`.
-    fn trinv(b: &Band, e: &mut Band, m: isize, n: isize) -> f64 {
-        e.set(0, n, 1.0 / e.get(0, n));
-        for i in (1..=n - 1).rev() {
-            let mi = m.min(n - i);
-            let mut dd = 1.0 / e.get(0, i);
-            for k in 1..=mi {
-                e.set(k, n, e.get(k, i) * dd);
-                e.set(-k, 1, e.get(-k, k + i));
-            }
-            dd += dd;
-            for j in (1..=mi).rev() {
-                let mut du = 0.0;
-                let mut dl = 0.0;
-                for k in 1..=mi {
-                    du -= e.get(k, n) * e.get(j - k, i + k);
-                    dl -= e.get(-k, 1) * e.get(k - j, i + j);
-                }
-                e.set(j, i, du);
-                e.set(-j, j + i, dl);
-                dd -= e.get(j, n) * dl + e.get(-j, 1) * du;
-            }
-            e.set(0, i, dd / 2.0);
-        }
-        let mut dd = 0.0;
-        for i in 1..=n {
-            let mn = -(m.min(i - 1));
-            let mp = m.min(n - i);
-            for k in mn..=mp {
-                dd += b.get(k, i) * e.get(-k, k + i);
-            }
-        }
-        for k in 1..=m {
-            e.set(k, n, 0.0);
-            e.set(-k, 1, 0.0);
-        }
-        dd
+        dt
     }
 
     struct Work<'a> {
-        m: isize,
-        n: isize,
+        m: usize,
+        n: usize,
         x: &'a [f64],
         y: &'a [f64],
         wx: Vec<f64>,
@@ -898,8 +1030,38 @@ mod gcvspl {
     impl Work<'_> {
         /// SPLC: fits for smoothing parameter `p`; returns the criterion of mode `md`.
         fn splc(&mut self, p: f64) -> f64 {
+            // The same code, compiled with `m` a constant for the usual half-orders (2 for
+            // cubic splines) so that the band loops unroll.
+            match self.m {
+                1 => self.splc_m(1, p),
+                2 => self.splc_m(2, p),
+                3 => self.splc_m(3, p),
+                m => self.splc_m(m, p),
+            }
+        }
+
+        /// SPLC for half-order `m` (== `self.m`).
+        ///
+        /// The Fortran fills `e = b + dp*we`, then runs BANDET, BANSOL (forward, then
+        /// backward), TRINV (a backward sweep, then the trace) and the residual sum one after
+        /// another. Each of them is one long chain of dependent floating-point operations
+        /// (with divisions in BANDET and BANSOL), so here they are interleaved where one does
+        /// not need the other's results; every value is still computed by the same
+        /// operations, in the same order, from the same inputs:
+        /// - column `j` of `e` is filled just before BANDET's step for column `j-m`, the
+        ///   first to touch it;
+        /// - BANSOL's forward step for row `i` reads `e(-l, i)` (`l = 1..m`, row `i` of L),
+        ///   final once BANDET has done column `i-1`;
+        /// - BANSOL's backward step for row `i` reads U's column `i`, which TRINV's step for
+        ///   column `i` overwrites, so it goes first; neither uses the other's results;
+        /// - the trace and the residual sum are independent sums over the columns in order.
+        ///
+        /// The value on which each step's chain waits for the previous step is passed from
+        /// step to step in a register (`l1`, `c1`, `d1`; see `bandet_col`).
+        #[inline(always)]
+        fn splc_m(&mut self, m: usize, p: f64) -> f64 {
             const EPS: f64 = 1e-15;
-            let (m, n) = (self.m, self.n);
+            let n = self.n;
             let el = self.el;
             let mut dp = p;
             self.stat[4] = p;
@@ -912,33 +1074,74 @@ mod gcvspl {
                 dp = 1.0 / (el * EPS);
                 self.stat[4] = dp;
             }
-            for i in 1..=n {
-                let km = -(m.min(i - 1));
-                let kp = m.min(n - i);
-                for l in km..=kp {
-                    let v = if l.abs() == m {
-                        dp * self.we.get(l, i)
-                    } else {
-                        self.b.get(l, i) + dp * self.we.get(l, i)
-                    };
-                    self.bwe.set(l, i, v);
-                }
-            }
-            bandet(&mut self.bwe, m, n);
-            bansol(&self.bwe, self.y, &mut self.c, m, n);
-            self.stat[3] = trinv(&self.we, &mut self.bwe, m, n) * dp;
-            let trn = self.stat[3] / n as f64;
+            let (b, we, y) = (&self.b.v[..], &self.we.v[..], self.y);
+            let (e, c) = (&mut self.bwe.v[..], &mut self.c[..]);
 
-            let mut esn = 0.0;
-            for i in 1..=n {
-                let mut dt = -at(self.y, i);
-                let km = -((m - 1).min(i - 1));
-                let kp = (m - 1).min(n - i);
-                for l in km..=kp {
-                    dt += self.b.get(l, i) * self.c[(i + l - 1) as usize];
-                }
-                esn += dt * dt * at(&self.wx, i) * self.wy;
+            // BANDET, with BANSOL's forward steps (`l1` = e(-1, i), `c1` = c(i-1)).
+            // BANDET's step for column i reads and writes the columns up to i+m, so column
+            // i+m of e = b + dp*we is filled just before it.
+            let (ia, ib) = interior(m, n);
+            let (mut l1, mut c1) = (0.0, 0.0);
+            for j in 0..m.min(n) {
+                fill_col(e, b, we, m, j, dp);
             }
+            for i in 0..ia {
+                if i + m < n {
+                    fill_col(e, b, we, m, i + m, dp);
+                }
+                l1 = bandet_col(e, m, i, i, m.min(n - 1 - i), l1);
+                c1 = bansol_fwd(e, y, c, m, i, i, c1);
+            }
+            for i in ia..ib {
+                fill_col(e, b, we, m, i + m, dp);
+                l1 = bandet_col(e, m, i, m, m, l1);
+                c1 = bansol_fwd(e, y, c, m, i, m, c1);
+            }
+            for i in ib..n {
+                l1 = bandet_col(e, m, i, m.min(i), n - 1 - i, l1);
+                c1 = bansol_fwd(e, y, c, m, i, m.min(i), c1);
+            }
+
+            // BANSOL's backward steps, with TRINV's backward sweep (`c1` = c(i+1),
+            // `d1` = e(0, i+1)).
+            let mut un = [0.0; super::MAX_GCV_HALF_ORDER + 1];
+            let mut ln = [0.0; super::MAX_GCV_HALF_ORDER + 1];
+            let mut c1 = bansol_bwd(e, c, m, n - 1, 0, 0.0);
+            let cn = (n - 1) * (2 * m + 1) + m;
+            let mut d1 = 1.0 / e[cn];
+            e[cn] = d1;
+            let nm = n.saturating_sub(m);
+            for i in (nm..n - 1).rev() {
+                c1 = bansol_bwd(e, c, m, i, n - 1 - i, c1);
+                d1 = trinv_col(e, &mut un, &mut ln, m, i, n - 1 - i, d1);
+            }
+            for i in (0..nm).rev() {
+                c1 = bansol_bwd(e, c, m, i, m, c1);
+                d1 = trinv_col(e, &mut un, &mut ln, m, i, m, d1);
+            }
+
+            // TRINV's trace, with the residual sum.
+            let (wx, wy) = (&self.wx[..], self.wy);
+            let mut dd = 0.0;
+            let mut esn = 0.0;
+            let m1 = m - 1;
+            for i in 0..ia {
+                trace_col(we, e, m, i, i, m.min(n - 1 - i), &mut dd);
+                let dt = resid(b, c, y, m, i, m1.min(i), m1.min(n - 1 - i));
+                esn += dt * dt * wx[i] * wy;
+            }
+            for i in ia..ib {
+                trace_col(we, e, m, i, m, m, &mut dd);
+                let dt = resid(b, c, y, m, i, m1, m1);
+                esn += dt * dt * wx[i] * wy;
+            }
+            for i in ib..n {
+                trace_col(we, e, m, i, m.min(i), n - 1 - i, &mut dd);
+                let dt = resid(b, c, y, m, i, m1.min(i), m1.min(n - 1 - i));
+                esn += dt * dt * wx[i] * wy;
+            }
+            self.stat[3] = dd * dp;
+            let trn = self.stat[3] / n as f64;
             esn /= n as f64; // n * k with k = 1 column
 
             self.stat[6] = esn / trn;
@@ -976,8 +1179,8 @@ mod gcvspl {
         let n = x.len() as isize;
         let nu = x.len();
         let mut w = Work {
-            m,
-            n,
+            m: half_order,
+            n: nu,
             x,
             y,
             wx: vec![1.0; nu],
