@@ -260,6 +260,9 @@ enum Command {
         /// Also report induced velocities
         #[arg(long)]
         velocities: bool,
+        /// Leave out the per-frame time series (report the values at t1 only)
+        #[arg(long)]
+        no_time_series: bool,
         /// Worker threads for the frame loop
         #[arg(long, default_value_t = 1)]
         threads: usize,
@@ -382,6 +385,7 @@ fn main() -> ExitCode {
             event_threshold,
             event_hysteresis,
             velocities,
+            no_time_series,
             threads,
             residual_threshold,
         } => {
@@ -432,6 +436,7 @@ fn main() -> ExitCode {
                     event_threshold,
                     event_hysteresis,
                     velocities,
+                    time_series: !no_time_series,
                     threads,
                     residual_threshold,
                 })

@@ -63,6 +63,7 @@ fn fixture_args() -> AnalyzeArgs {
         event_threshold: 10.0,
         event_hysteresis: 0.0,
         velocities: false,
+        time_series: true,
         threads: 2,
         residual_threshold: 1.0,
     }

@@ -49,6 +49,7 @@ fn sim_args(shared: &std::path::Path, rule: Integration) -> AnalyzeArgs {
         event_threshold: 10.0,
         event_hysteresis: 0.0,
         velocities: false,
+        time_series: true,
         threads: 1,
         residual_threshold: 1.0,
     }
@@ -279,6 +280,7 @@ fn analyse(m: &Model, samples: &[Sample], on: [f64; 3], rule: Integration) -> Va
         event_threshold: 10.0,
         event_hysteresis: 0.0,
         velocities: true,
+        time_series: true,
         threads: 1,
         residual_threshold: 1.0,
     };

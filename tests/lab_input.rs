@@ -33,6 +33,7 @@ fn ik_motion_file_is_filtered_differentiated_and_decomposed() {
         event_threshold: 10.0,
         event_hysteresis: 0.0,
         velocities: false,
+        time_series: true,
         threads: 1,
         residual_threshold: 1.0,
     };

@@ -52,6 +52,9 @@ pub struct AnalyzeArgs {
     pub event_hysteresis: f64,
     /// Add induced velocities to the output.
     pub velocities: bool,
+    /// Include the per-frame series (positions, and velocities when asked) besides the values
+    /// at t1; they are nearly all of the document's size.
+    pub time_series: bool,
     pub threads: usize,
     /// Residual (deg or m) above which the reconstruction is flagged.
     pub residual_threshold: f64,
@@ -431,28 +434,39 @@ fn decomposition_json(
     );
     let series = |s: &Vec<Vec<f64>>| -> Vec<Vec<f64>> { s.iter().map(&row).collect() };
     let mut ts_contrib = Map::new();
-    for (c, name) in run.contributors.iter().enumerate() {
-        ts_contrib.insert(name.clone(), json!(series(&ip.positions[c])));
+    if args.time_series {
+        for (c, name) in run.contributors.iter().enumerate() {
+            ts_contrib.insert(name.clone(), json!(series(&ip.positions[c])));
+        }
     }
-    doc.insert(
-        "time_series".into(),
-        json!({
-            "initial_velocity_term": series(&ip.initial_velocity_term),
-            "observed": series(&ip.observed),
-            "sum": series(&ip.sum),
-            "residual": series(&ip.residual),
-            "contributors": ts_contrib,
-            "layout": "[frame][coordinate]",
-        }),
-    );
+    if args.time_series {
+        doc.insert(
+            "time_series".into(),
+            json!({
+                "initial_velocity_term": series(&ip.initial_velocity_term),
+                "observed": series(&ip.observed),
+                "sum": series(&ip.sum),
+                "residual": series(&ip.residual),
+                "contributors": ts_contrib,
+                "layout": "[frame][coordinate]",
+            }),
+        );
+    }
     if args.velocities {
         let mut at = Map::new();
         let mut ts = Map::new();
         for (c, name) in run.contributors.iter().enumerate() {
             at.insert(name.clone(), json!(row(&ip.velocities[c][last])));
-            ts.insert(name.clone(), json!(series(&ip.velocities[c])));
+            if args.time_series {
+                ts.insert(name.clone(), json!(series(&ip.velocities[c])));
+            }
         }
-        doc.insert("induced_velocities".into(), json!({"units": "deg/s for rotational coordinates, m/s for translational", "at_t1": at, "time_series": ts, "layout": "[frame][coordinate]"}));
+        let mut v = json!({"units": "deg/s for rotational coordinates, m/s for translational", "at_t1": at});
+        if args.time_series {
+            v["time_series"] = json!(ts);
+            v["layout"] = json!("[frame][coordinate]");
+        }
+        doc.insert("induced_velocities".into(), v);
     }
     // groups at t1 for the focus coordinates
     let index: BTreeMap<&str, usize> = run

@@ -763,6 +763,7 @@ pub fn positions_args(
         event_threshold: threshold,
         event_hysteresis: hysteresis,
         velocities: o.induced_velocities.unwrap_or(false),
+        time_series: true,
         threads: 1,
         residual_threshold: residual,
     };
