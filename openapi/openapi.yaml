@@ -55,6 +55,10 @@ paths:
     post:
       operationId: inducedAccelerations
       summary: Induced accelerations per frame and contributor (the CLI's `iaa` output)
+      description: |
+        The same analysis as the CLI `gaitdecomp iaa` (bit for bit), from a JSON body or from the lab's
+        files as `multipart/form-data` (the parts of the induced-positions multipart, with the options
+        of this route in the `options` part); both give the same document.
       requestBody:
         required: true
         content:
@@ -62,6 +66,8 @@ paths:
             schema: {$ref: '#/components/schemas/InducedAccelerationsRequest'}
             examples:
               standing: {$ref: '#/components/examples/standing_accelerations'}
+          multipart/form-data:
+            schema: {$ref: '#/components/schemas/InducedAccelerationsMultipart'}
       responses:
         '200':
           description: Per-frame induced accelerations and checks.
@@ -357,11 +363,21 @@ components:
         events: {$ref: '#/components/schemas/Events'}
         induced_velocities: {type: boolean, description: Also report induced velocities.}
         residual_threshold_deg: {type: number, description: Reconstruction threshold (deg).}
+    InducedAccelerationsMultipartOptions:
+      type: object
+      additionalProperties: false
+      description: The `options` part (JSON) of a multipart induced acceleration analysis; the same fields as the JSON request, plus model_id and angle_unit.
+      properties:
+        model_id: {type: string, description: A registered model id (instead of the model part).}
+        angle_unit: {type: string, enum: [deg, rad], description: 'Unit of the files'' rotational columns, overriding their inDegrees header (checked against the data).'}
+        contact: {$ref: '#/components/schemas/Contact'}
+        interval: {$ref: '#/components/schemas/IaaInterval'}
+        joint_moments: {type: boolean, description: 'Decompose by net joint moment instead of by actuator (then the forces part is not needed); default false.'}
     InducedPositionsMultipart:
       type: object
       additionalProperties: false
       required: [kinematics, speeds, accelerations, external_loads, grf]
-      description: The files a lab has, each part at most once.
+      description: 'The files a lab has, each part at most once (a missing, repeated or unknown part: 400 invalid-multipart naming the part).'
       properties:
         options: {$ref: '#/components/schemas/MultipartOptions'}
         model: {type: string, format: binary, description: 'The .osim (or options.model_id).'}
@@ -370,6 +386,22 @@ components:
         speeds: {type: string, format: binary, description: u .sto on the same grid.}
         accelerations: {type: string, format: binary, description: du/dt .sto on the same grid.}
         forces: {type: string, format: binary, description: 'Actuator forces .sto (N, N·m), e.g. Actuation_force.sto.'}
+        external_loads: {type: string, format: binary, description: ExternalLoads .xml (its datafile is the grf part).}
+        grf: {type: string, format: binary, description: The ground reaction data .mot named by the ExternalLoads datafile.}
+      x-part-content-type: {options: application/json}
+    InducedAccelerationsMultipart:
+      type: object
+      additionalProperties: false
+      required: [kinematics, speeds, accelerations, external_loads, grf]
+      description: 'The parts of the induced positions multipart, each at most once (a missing, repeated or unknown part: 400 invalid-multipart naming the part); forces is required unless options.joint_moments.'
+      properties:
+        options: {$ref: '#/components/schemas/InducedAccelerationsMultipartOptions'}
+        model: {type: string, format: binary, description: 'The .osim (or options.model_id).'}
+        actuators: {type: string, format: binary, description: CMC/RRA actuator .xml.}
+        kinematics: {type: string, format: binary, description: 'q .sto/.mot (e.g. CMC Kinematics_q.sto).'}
+        speeds: {type: string, format: binary, description: u .sto on the same grid.}
+        accelerations: {type: string, format: binary, description: du/dt .sto on the same grid.}
+        forces: {type: string, format: binary, description: 'Actuator forces .sto (N, N·m), e.g. Actuation_force.sto; required unless options.joint_moments.'}
         external_loads: {type: string, format: binary, description: ExternalLoads .xml (its datafile is the grf part).}
         grf: {type: string, format: binary, description: The ground reaction data .mot named by the ExternalLoads datafile.}
       x-part-content-type: {options: application/json}

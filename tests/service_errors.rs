@@ -68,6 +68,19 @@ fn mp(f: impl FnOnce(&mut Vec<(&'static str, String)>)) -> Body {
     Body::Multipart(p)
 }
 
+/// The multipart files of an induced acceleration analysis (options without the
+/// positions-only `side`).
+fn iaa_mp(f: impl FnOnce(&mut Vec<(&'static str, String)>)) -> Body {
+    let mut p = files();
+    set_part(
+        &mut p,
+        "options",
+        json!({"model_id": "gaitdecomp-default-23dof"}).to_string(),
+    );
+    f(&mut p);
+    Body::Multipart(p)
+}
+
 fn set_part(p: &mut [(&'static str, String)], name: &str, text: String) {
     for x in p.iter_mut() {
         if x.0 == name {
@@ -150,7 +163,32 @@ fn cases() -> Vec<Case> {
         c("IAA with events", IAA, with(|v| { v.as_object_mut().unwrap().remove("side"); v["interval"] = json!({"start_event": "toe-off", "end_event": "heel-strike"}); }), 422, "bad-interval", Some("/interval")),
         c("IAA with a positions-only field", IAA, with(|_| {}), 422, "invalid-field", None),
         c("IAA times outside", IAA, with(|v| { v.as_object_mut().unwrap().remove("side"); v["interval"] = json!({"times_s": [9.0]}); }), 422, "time-out-of-range", None),
-        c("IAA as multipart", IAA, mp(|_| {}), 415, "unsupported-media-type", None),
+        c("IAA as text", IAA, Body::Raw("text/plain", b"q.sto".to_vec()), 415, "unsupported-media-type", None),
+        c("IAA multipart: not multipart at all", IAA, Body::Raw("multipart/form-data; boundary=XYZ", b"garbage without boundary".to_vec()), 400, "invalid-multipart", None),
+        c("IAA multipart: unknown part", IAA, iaa_mp(|p| p.push(("photo", "jpg".into()))), 400, "invalid-multipart", Some("photo")),
+        c("IAA multipart: part given twice", IAA, iaa_mp(|p| { let g = p.iter().find(|x| x.0 == "grf").unwrap().1.clone(); p.push(("grf", g)); }), 400, "invalid-multipart", Some("grf")),
+        c("IAA multipart: missing kinematics", IAA, iaa_mp(|p| p.retain(|x| x.0 != "kinematics")), 400, "invalid-multipart", Some("kinematics")),
+        c("IAA multipart: missing speeds", IAA, iaa_mp(|p| p.retain(|x| x.0 != "speeds")), 400, "invalid-multipart", Some("speeds")),
+        c("IAA multipart: missing accelerations", IAA, iaa_mp(|p| p.retain(|x| x.0 != "accelerations")), 400, "invalid-multipart", Some("accelerations")),
+        c("IAA multipart: missing forces", IAA, iaa_mp(|p| p.retain(|x| x.0 != "forces")), 400, "invalid-multipart", Some("forces")),
+        c("IAA multipart: missing grf", IAA, iaa_mp(|p| p.retain(|x| x.0 != "grf")), 400, "invalid-multipart", Some("grf")),
+        c("IAA multipart: missing model", IAA, iaa_mp(|p| set_part(p, "options", "{}".into())), 400, "invalid-multipart", Some("model")),
+        c("IAA multipart: model part and model_id", IAA, iaa_mp(|p| p.push(("model", gaitdecomp::service::models::DEFAULT_MODEL_OSIM.into()))), 400, "invalid-multipart", Some("model")),
+        c("IAA multipart: options not JSON", IAA, iaa_mp(|p| set_part(p, "options", "{joint_moments: true".into())), 400, "invalid-multipart", Some("options")),
+        c("IAA multipart: unknown option", IAA, iaa_mp(|p| set_part(p, "options", json!({"model_id": "gaitdecomp-default-23dof", "speed": 3}).to_string())), 422, "invalid-field", Some("options")),
+        c("IAA multipart: positions-only option", IAA, mp(|_| {}), 422, "invalid-field", Some("options")),
+        c("IAA multipart: option of the wrong type", IAA, iaa_mp(|p| set_part(p, "options", json!({"model_id": "gaitdecomp-default-23dof", "joint_moments": "yes"}).to_string())), 422, "invalid-field", Some("/joint_moments")),
+        c("IAA multipart: events", IAA, iaa_mp(|p| set_part(p, "options", json!({"model_id": "gaitdecomp-default-23dof", "interval": {"start_event": "toe-off", "end_event": "heel-strike"}}).to_string())), 422, "bad-interval", Some("/interval")),
+        c("IAA multipart: interval outside the data", IAA, iaa_mp(|p| set_part(p, "options", json!({"model_id": "gaitdecomp-default-23dof", "interval": {"from_s": 3.0, "to_s": 4.0}}).to_string())), 422, "time-out-of-range", Some("options")),
+        c("IAA multipart: unknown contact body", IAA, iaa_mp(|p| set_part(p, "options", json!({"model_id": "gaitdecomp-default-23dof", "contact": {"bodies": ["toes_r"]}}).to_string())), 422, "unknown-contact-body", Some("/contact/bodies")),
+        c("IAA multipart: bad ExternalLoads XML", IAA, iaa_mp(|p| set_part(p, "external_loads", "<OpenSimDocument><ExternalLoads>".into())), 422, "external-loads-file", Some("external_loads")),
+        c("IAA multipart: GRF columns do not match", IAA, iaa_mp(|p| { let g = p.iter().find(|x| x.0 == "grf").unwrap().1.replace("f0_vx", "fx_vx"); set_part(p, "grf", g); }), 422, "external-loads-file", None),
+        c("IAA multipart: broken .sto", IAA, iaa_mp(|p| set_part(p, "kinematics", "q\nversion=1\nendheader\ntime\tpelvis_tilt\n0\tabc\n".into())), 422, "storage-file", Some("kinematics")),
+        c("IAA multipart: forces part is XML", IAA, iaa_mp(|p| set_part(p, "forces", "<OpenSimDocument/>".into())), 422, "storage-file", Some("forces")),
+        c("IAA multipart: an actuator renamed in forces", IAA, iaa_mp(|p| { let f = p.iter().find(|x| x.0 == "forces").unwrap().1.replace("vasti_r", "bicep_r"); set_part(p, "forces", f); }), 422, "missing-actuator", Some("forces")),
+        c("IAA multipart: bad actuator file", IAA, iaa_mp(|p| p.push(("actuators", "<OpenSimDocument><ForceSet><objects><CoordinateActuator name=\"r\"><coordinate>nope</coordinate></CoordinateActuator></objects></ForceSet></OpenSimDocument>".into()))), 422, "model-missing-reference", Some("actuators")),
+        c("IAA multipart: inline model not XML", IAA, iaa_mp(|p| { set_part(p, "options", "{}".into()); p.push(("model", "this is not xml".into())); }), 422, "model-xml", Some("model")),
+        c("IAA multipart: unknown model id", IAA, iaa_mp(|p| set_part(p, "options", json!({"model_id": "nope"}).to_string())), 404, "unknown-model", None),
         c("inspect: not XML", INSPECT, Body::Json(json!({"osim": "<<<"})), 422, "model-xml", Some("/osim")),
         c("inspect: unsupported", INSPECT, Body::Json(json!({"osim": UNSUPPORTED})), 422, "model-unsupported", Some("/osim")),
         c("inspect: osim missing", INSPECT, Body::Json(json!({})), 422, "invalid-field", None),
@@ -165,6 +203,7 @@ fn cases() -> Vec<Case> {
         c("multipart: bad ExternalLoads XML", IP, mp(|p| set_part(p, "external_loads", "<OpenSimDocument><ExternalLoads>".into())), 422, "external-loads-file", Some("external_loads")),
         c("multipart: GRF columns do not match", IP, mp(|p| { let g = p.iter().find(|x| x.0 == "grf").unwrap().1.replace("f0_vx", "fx_vx"); set_part(p, "grf", g); }), 422, "external-loads-file", None),
         c("multipart: broken .sto", IP, mp(|p| set_part(p, "kinematics", "q\nversion=1\nendheader\ntime\tpelvis_tilt\n0\tabc\n".into())), 422, "storage-file", Some("kinematics")),
+        c("multipart: interval outside the data", IP, mp(|p| set_part(p, "options", json!({"model_id": "gaitdecomp-default-23dof", "side": "r", "interval": {"from_s": 3.0, "to_s": 4.0}}).to_string())), 422, "time-out-of-range", Some("options")),
         c("multipart: unknown model id", IP, mp(|p| set_part(p, "options", json!({"model_id": "nope"}).to_string())), 404, "unknown-model", None),
         Case { name: "unknown route", method: "GET", path: "/v1/nothing", body: Body::Raw("", vec![]), status: 404, kind: "not-found", at: None },
         Case { name: "wrong method", method: "GET", path: IP, body: Body::Raw("", vec![]), status: 405, kind: "method-not-allowed", at: None },

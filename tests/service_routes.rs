@@ -425,3 +425,248 @@ fn shared_gait2354_trial_json_and_multipart_equal_the_cli() {
         "{p}"
     );
 }
+
+/// The built-in model's fixture trial (`fixtures/trials/default_swing`) as files.
+fn default_swing_files() -> (TrialFiles, std::path::PathBuf) {
+    let d = std::path::PathBuf::from(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/fixtures/trials/default_swing"
+    ));
+    let files = TrialFiles {
+        dir: d.clone(),
+        model: std::path::PathBuf::from(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/fixtures/models/gaitdecomp_default_23dof.osim"
+        )),
+        q: d.join("swing_Kinematics_q.sto"),
+        u: d.join("swing_Kinematics_u.sto"),
+        udot: d.join("swing_Kinematics_dudt.sto"),
+        forces: Some(d.join("swing_Actuation_force.sto")),
+        grf_xml: d.join("swing_grf.xml"),
+        grf_mot: d.join("swing_grf.mot"),
+    };
+    let act = d.join("swing_reserve_actuators.xml");
+    (files, act)
+}
+
+/// The JSON request of the fixture trial, converted from its files (degrees, as they are
+/// written), on the registered built-in model plus the fixture's reserve actuators.
+fn default_swing_request(files: &TrialFiles, act: &std::path::Path) -> Value {
+    let (mut req, _) = shared_trial_request(
+        &files.model,
+        Some(act),
+        &files.q,
+        &files.u,
+        &files.udot,
+        files.forces.as_ref().unwrap(),
+        &files.grf_xml,
+    );
+    req["model"] = json!({
+        "id": "gaitdecomp-default-23dof",
+        "actuators_xml": std::fs::read_to_string(act).unwrap(),
+    });
+    req
+}
+
+/// The multipart form of trial files: `options` (JSON), the model as a registered id (in the
+/// options) or as part `model`, and every file part; `rates`: with the speeds and accelerations
+/// parts; `forces`: with the actuator forces part.
+fn trial_form(
+    options: &Value,
+    files: &TrialFiles,
+    act: Option<&std::path::Path>,
+    inline_model: bool,
+    rates: bool,
+    forces: bool,
+) -> Form {
+    let read = |p: &std::path::Path| std::fs::read_to_string(p).unwrap();
+    let mut form = Form::new().part(
+        "options",
+        Part::text(options.to_string())
+            .mime_str("application/json")
+            .unwrap(),
+    );
+    if inline_model {
+        form = form.part(
+            "model",
+            Part::text(read(&files.model)).file_name("model.osim"),
+        );
+    }
+    if let Some(a) = act {
+        form = form.part("actuators", Part::text(read(a)).file_name("actuators.xml"));
+    }
+    form = form.part("kinematics", Part::text(read(&files.q)).file_name("q.sto"));
+    if rates {
+        form = form
+            .part("speeds", Part::text(read(&files.u)).file_name("u.sto"))
+            .part(
+                "accelerations",
+                Part::text(read(&files.udot)).file_name("dudt.sto"),
+            );
+    }
+    if forces {
+        form = form.part(
+            "forces",
+            Part::text(read(files.forces.as_ref().unwrap())).file_name("forces.sto"),
+        );
+    }
+    form.part(
+        "external_loads",
+        Part::text(read(&files.grf_xml)).file_name("grf.xml"),
+    )
+    .part("grf", Part::text(read(&files.grf_mot)).file_name("grf.mot"))
+}
+
+/// POSTs and returns (status, the body's bytes).
+fn post_bytes(r: reqwest::blocking::RequestBuilder) -> (u16, Vec<u8>) {
+    let r = r.send().expect("request");
+    let status = r.status().as_u16();
+    (status, r.bytes().unwrap().to_vec())
+}
+
+fn json_of(b: &[u8]) -> Value {
+    serde_json::from_slice(b).unwrap_or_else(|e| panic!("{e}: {}", String::from_utf8_lossy(b)))
+}
+
+#[test]
+fn default_swing_induced_accelerations_multipart_equals_json_and_the_cli_bit_for_bit() {
+    let (files, act) = default_swing_files();
+    let server = start(|_| {});
+    let url = format!("{}/v1/induced-accelerations", server.url());
+    let window = ["--from", "0.02", "--to", "0.08"];
+    let contact = ["--contact", "weld", "--contact-bodies", "calcn_l"];
+    let mut flags = vec!["--actuators", p(&act)];
+    flags.extend(contact);
+    flags.extend(window);
+    let cli = cli_on_files("iaa", &files, &flags);
+
+    let mut req = default_swing_request(&files, &act);
+    req["contact"] = json!({"model": "weld", "bodies": ["calcn_l"]});
+    req["interval"] = json!({"from_s": 0.02, "to_s": 0.08});
+    let (s, json_body) = post_bytes(
+        client()
+            .post(&url)
+            .header("content-type", "application/json")
+            .body(req.to_string()),
+    );
+    assert_eq!(s, 200, "{}", String::from_utf8_lossy(&json_body));
+    let json_doc = json_of(&json_body);
+    assert_eq!(json_doc["frames"].as_array().unwrap().len(), 61);
+    assert_eq!(
+        numbers(&json_doc),
+        numbers(&cli),
+        "JSON route differs from the CLI"
+    );
+
+    let options = json!({
+        "model_id": "gaitdecomp-default-23dof",
+        "contact": {"model": "weld", "bodies": ["calcn_l"]},
+        "interval": {"from_s": 0.02, "to_s": 0.08},
+    });
+    let (s, mp_body) = post_bytes(client().post(&url).multipart(trial_form(
+        &options,
+        &files,
+        Some(&act),
+        false,
+        true,
+        true,
+    )));
+    assert_eq!(s, 200, "{}", String::from_utf8_lossy(&mp_body));
+    let mp_doc = json_of(&mp_body);
+    assert_eq!(
+        numbers(&mp_doc),
+        numbers(&cli),
+        "multipart route differs from the CLI"
+    );
+    assert_eq!(
+        numbers(&mp_doc),
+        numbers(&json_doc),
+        "multipart route differs from the JSON route"
+    );
+    assert!(
+        mp_body == json_body,
+        "the multipart and JSON answers are not the same bytes"
+    );
+
+    // inline model, joint-moment mode without the forces part: the CLI's --joint-moments
+    let mut flags = vec!["--actuators", p(&act), "--joint-moments"];
+    flags.extend(contact);
+    flags.extend(window);
+    let cli_jm = cli_on_files("iaa", &files.without_forces(), &flags);
+    let mut options = options.clone();
+    options.as_object_mut().unwrap().remove("model_id");
+    options["joint_moments"] = json!(true);
+    let (s, body) = post_bytes(client().post(&url).multipart(trial_form(
+        &options,
+        &files,
+        Some(&act),
+        true,
+        true,
+        false,
+    )));
+    assert_eq!(s, 200, "{}", String::from_utf8_lossy(&body));
+    let doc = json_of(&body);
+    assert_eq!(doc["variant"], "joint_moments");
+    assert_eq!(doc["computed_by"]["model_id"], "inline");
+    assert_eq!(numbers(&doc), numbers(&cli_jm));
+}
+
+#[test]
+fn shared_gait2354_induced_accelerations_json_and_multipart_equal_the_cli() {
+    let Some(shared) = common::shared_dir() else {
+        return;
+    };
+    let t = shared.join("opensim/trials/gait2354_walk1");
+    let act = t.join("gait2354_CMC_Actuators.xml");
+    let files = TrialFiles {
+        dir: t.clone(),
+        model: shared.join("opensim/models/gait2354_subject01.osim"),
+        q: t.join("subject01_walk1_Kinematics_q.sto"),
+        u: t.join("subject01_walk1_Kinematics_u.sto"),
+        udot: t.join("subject01_walk1_Kinematics_dudt.sto"),
+        forces: Some(t.join("subject01_walk1_Actuation_force.sto")),
+        grf_xml: t.join("subject01_walk1_grf.xml"),
+        grf_mot: t.join("subject01_walk1_grf.mot"),
+    };
+    let cli = cli_on_files(
+        "iaa",
+        &files,
+        &["--actuators", p(&act), "--from", "0.83", "--to", "0.95"],
+    );
+    let server = start(|_| {});
+    let url = format!("{}/v1/induced-accelerations", server.url());
+    let (mut req, _) = shared_trial_request(
+        &files.model,
+        Some(&act),
+        &files.q,
+        &files.u,
+        &files.udot,
+        files.forces.as_ref().unwrap(),
+        &files.grf_xml,
+    );
+    req["interval"] = json!({"from_s": 0.83, "to_s": 0.95});
+    let (s, _, body) = post_json(&url, &req);
+    assert_eq!(s, 200, "{body}");
+    assert_eq!(
+        numbers(&body),
+        numbers(&cli),
+        "JSON route differs from the CLI on gait2354"
+    );
+    let options = json!({"interval": {"from_s": 0.83, "to_s": 0.95}});
+    let (s, b) = post_bytes(client().post(&url).multipart(trial_form(
+        &options,
+        &files,
+        Some(&act),
+        true,
+        true,
+        true,
+    )));
+    assert_eq!(s, 200, "{}", String::from_utf8_lossy(&b));
+    let mp = json_of(&b);
+    assert_eq!(
+        numbers(&mp),
+        numbers(&cli),
+        "multipart route differs from the CLI on gait2354"
+    );
+    assert_eq!(mp["computed_by"], body["computed_by"]);
+}

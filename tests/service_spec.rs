@@ -195,25 +195,83 @@ fn every_documented_field_is_read_and_no_other_is_accepted() {
             checked += 1;
         }
     }
-    // the multipart options part
-    let opts = &spec["components"]["schemas"]["MultipartOptions"];
+    // the multipart options part of each analysis, and its parts
     let req = standing_request(4, None);
     let dir = scratch("spec-mp");
     let f = write_trial_files(&req, &dir);
     let read = |p: &std::path::Path| std::fs::read_to_string(p).unwrap();
-    for (name, sub) in opts["properties"].as_object().unwrap() {
-        let mut o = json!({"model_id": "gaitdecomp-default-23dof"});
-        o[name] = wrong(&spec, sub);
+    for (path, options_schema, parts_schema) in [
+        (
+            "/v1/induced-positions",
+            "MultipartOptions",
+            "InducedPositionsMultipart",
+        ),
+        (
+            "/v1/induced-accelerations",
+            "InducedAccelerationsMultipartOptions",
+            "InducedAccelerationsMultipart",
+        ),
+    ] {
+        let parts = &spec["components"]["schemas"][parts_schema];
+        assert_eq!(
+            resolve(&spec, &parts["properties"]["options"]),
+            &spec["components"]["schemas"][options_schema],
+            "{path}: the options part's schema"
+        );
+        let documented =
+            &spec["paths"][path]["post"]["requestBody"]["content"]["multipart/form-data"]["schema"];
+        assert_eq!(
+            resolve(&spec, documented),
+            parts,
+            "{path}: the multipart schema"
+        );
+        let opts = &spec["components"]["schemas"][options_schema];
+        for (name, sub) in opts["properties"].as_object().unwrap() {
+            let mut o = json!({"model_id": "gaitdecomp-default-23dof"});
+            o[name] = wrong(&spec, sub);
+            let form = Form::new()
+                .part("options", Part::text(o.to_string()))
+                .part("kinematics", Part::text(read(&f.q)))
+                .part("speeds", Part::text(read(&f.u)))
+                .part("accelerations", Part::text(read(&f.udot)))
+                .part("external_loads", Part::text(read(&f.grf_xml)))
+                .part("grf", Part::text(read(&f.grf_mot)));
+            let (s, _, p) = answer(
+                client()
+                    .post(format!("{}{path}", server.url()))
+                    .multipart(form)
+                    .send()
+                    .unwrap(),
+            );
+            assert_eq!(
+                (s, p["part"].as_str()),
+                (422, Some("options")),
+                "{path} options.{name}: {p}"
+            );
+            assert!(
+                p["pointer"]
+                    .as_str()
+                    .unwrap_or("")
+                    .starts_with(&format!("/{name}")),
+                "{path} options.{name}: {p}"
+            );
+            checked += 1;
+        }
+        // an undocumented option is refused
         let form = Form::new()
-            .part("options", Part::text(o.to_string()))
+            .part(
+                "options",
+                Part::text(
+                    json!({"model_id": "gaitdecomp-default-23dof", "zz_undocumented": 1})
+                        .to_string(),
+                ),
+            )
             .part("kinematics", Part::text(read(&f.q)))
-            .part("speeds", Part::text(read(&f.u)))
-            .part("accelerations", Part::text(read(&f.udot)))
             .part("external_loads", Part::text(read(&f.grf_xml)))
             .part("grf", Part::text(read(&f.grf_mot)));
         let (s, _, p) = answer(
             client()
-                .post(format!("{}/v1/induced-positions", server.url()))
+                .post(format!("{}{path}", server.url()))
                 .multipart(form)
                 .send()
                 .unwrap(),
@@ -221,29 +279,25 @@ fn every_documented_field_is_read_and_no_other_is_accepted() {
         assert_eq!(
             (s, p["part"].as_str()),
             (422, Some("options")),
-            "options.{name}: {p}"
+            "{path}: {p}"
         );
         assert!(
-            p["pointer"]
-                .as_str()
-                .unwrap_or("")
-                .starts_with(&format!("/{name}")),
-            "options.{name}: {p}"
+            p["detail"].as_str().unwrap().contains("unknown field"),
+            "{p}"
         );
         checked += 1;
+        let documented_parts: BTreeSet<String> = parts["properties"]
+            .as_object()
+            .unwrap()
+            .keys()
+            .cloned()
+            .collect();
+        let served: BTreeSet<String> = gaitdecomp::service::multipart::PARTS
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
+        assert_eq!(documented_parts, served, "{path}: multipart parts");
     }
-    let documented_parts: BTreeSet<String> = spec["components"]["schemas"]
-        ["InducedPositionsMultipart"]["properties"]
-        .as_object()
-        .unwrap()
-        .keys()
-        .cloned()
-        .collect();
-    let served: BTreeSet<String> = gaitdecomp::service::multipart::PARTS
-        .iter()
-        .map(|s| s.to_string())
-        .collect();
-    assert_eq!(documented_parts, served, "multipart parts");
     let _ = std::fs::remove_dir_all(dir);
     println!("{checked} field checks");
     assert!(checked > 60);

@@ -203,6 +203,7 @@ pub fn write_sto(
 }
 
 /// The files of a JSON request (as a lab would have them), in `dir`.
+#[derive(Debug, Clone)]
 pub struct TrialFiles {
     pub dir: PathBuf,
     pub model: PathBuf,
@@ -212,6 +213,16 @@ pub struct TrialFiles {
     pub forces: Option<PathBuf>,
     pub grf_xml: PathBuf,
     pub grf_mot: PathBuf,
+}
+
+impl TrialFiles {
+    /// The same without actuator forces.
+    pub fn without_forces(&self) -> TrialFiles {
+        TrialFiles {
+            forces: None,
+            ..self.clone()
+        }
+    }
 }
 
 pub fn scratch(name: &str) -> PathBuf {

@@ -5,6 +5,7 @@
 # Optional: GAITDECOMP_API_KEY (sent as a bearer token).
 set -euo pipefail
 URL="${GAITDECOMP_URL:-http://127.0.0.1:8080}"
+FIX="$(cd "$(dirname "$0")/.." && pwd)/fixtures/trials/default_swing"
 AUTH=()
 if [ -n "${GAITDECOMP_API_KEY:-}" ]; then AUTH=(-H "Authorization: Bearer ${GAITDECOMP_API_KEY}"); fi
 tmp="$(mktemp -d)"; trap 'rm -rf "$tmp"' EXIT
@@ -41,6 +42,13 @@ s=$(req POST /v1/induced-positions -H 'Content-Type: application/json' --data-bi
 check "POST /v1/induced-positions (standing, built-in model)" "s==200 and d['computed_by']['model_id']=='gaitdecomp-default-23dof' and d['method']['n_frames']==3 and 'reconstruction_check' in d['joint_moment_decomposition']" "$tmp/out.json" "$s"
 s=$(req POST /v1/induced-accelerations -H 'Content-Type: application/json' --data-binary @"$tmp/standing_accelerations.json")
 check "POST /v1/induced-accelerations" "s==200 and d['variant']=='joint_moments' and d['frames'][0]['contact_active']=={'calcn_r': True, 'calcn_l': True}" "$tmp/out.json" "$s"
+# The lab's files as multipart (the built-in model's swing fixture)
+s=$(req POST /v1/induced-accelerations \
+  -F 'options={"model_id": "gaitdecomp-default-23dof", "contact": {"model": "weld", "bodies": ["calcn_l"]}, "interval": {"from_s": 0.05, "to_s": 0.06}};type=application/json' \
+  -F actuators=@"$FIX/swing_reserve_actuators.xml" -F kinematics=@"$FIX/swing_Kinematics_q.sto" \
+  -F speeds=@"$FIX/swing_Kinematics_u.sto" -F accelerations=@"$FIX/swing_Kinematics_dudt.sto" \
+  -F forces=@"$FIX/swing_Actuation_force.sto" -F external_loads=@"$FIX/swing_grf.xml" -F grf=@"$FIX/swing_grf.mot")
+check "POST /v1/induced-accelerations (multipart files)" "s==200 and len(d['frames'])==11 and d['frames'][0]['contact_active']=={'calcn_l': True}" "$tmp/out.json" "$s"
 s=$(req POST /v1/models/inspect -H 'Content-Type: application/json' --data-binary @"$tmp/inspect_pendulum.json")
 check "POST /v1/models/inspect" "s==200 and d['coordinates'][0]['name']=='theta'" "$tmp/out.json" "$s"
 

@@ -1,6 +1,8 @@
-//! `multipart/form-data` requests: the files a lab has (.osim, IK/CMC .sto/.mot, actuator
-//! forces, ExternalLoads .xml + its GRF data, CMC actuator .xml) with the options as a JSON
-//! part, parsed into the same domain types as the JSON requests.
+//! `multipart/form-data` requests of both analyses: the files a lab has (.osim, IK/CMC
+//! .sto/.mot, actuator forces, ExternalLoads .xml + its GRF data, CMC actuator .xml) with the
+//! options as a JSON part, parsed into the same domain types as the JSON requests. The parts
+//! are the same for both; only the `options` part differs ([`MultipartOptions`],
+//! [`IaaMultipartOptions`]).
 
 use std::collections::BTreeMap;
 
@@ -15,8 +17,9 @@ use crate::io::storage::Storage;
 use crate::service::error::{parse_json, ApiError};
 use crate::service::models::Registry;
 use crate::service::request::{
-    locate, parse_inline_at, positions_args, AngleUnitJson, ContactJson, EventsJson, GroupsJson,
-    IntegrationJson, IntervalJson, Limits, PositionsJob, PositionsOptions, Prepared, SideJson,
+    iaa_job, locate, parse_inline_at, positions_args, AngleUnitJson, ContactJson, EventsJson,
+    GroupsJson, IaaJob, IntegrationJson, IntervalJson, Limits, PositionsJob, PositionsOptions,
+    Prepared, SideJson,
 };
 use crate::Error;
 
@@ -48,6 +51,24 @@ pub struct MultipartOptions {
     pub events: Option<EventsJson>,
     pub induced_velocities: Option<bool>,
     pub residual_threshold_deg: Option<f64>,
+}
+
+/// The `options` part of a multipart induced acceleration analysis.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct IaaMultipartOptions {
+    pub model_id: Option<String>,
+    pub angle_unit: Option<AngleUnitJson>,
+    pub contact: Option<ContactJson>,
+    pub interval: Option<IntervalJson>,
+    pub joint_moments: Option<bool>,
+}
+
+/// The options both analyses read while preparing the inputs.
+struct Common<'a> {
+    model_id: &'a Option<String>,
+    angle_unit: Option<AngleUnitJson>,
+    contact: &'a Option<ContactJson>,
 }
 
 /// The parts as text, read on the async side (no parsing of their contents yet).
@@ -121,17 +142,22 @@ impl Parts {
         Storage::parse(self.required(name, what)?, name).map_err(|e| lib(e.into()))
     }
 
-    /// The induced position analysis of these parts.
-    pub fn into_positions_job(
-        self,
+    /// The options part as `T` (all defaults when absent).
+    fn options<T: serde::de::DeserializeOwned + Default>(&self) -> Result<T, ApiError> {
+        match self.parts.get("options") {
+            Some(t) => parse_json(t.as_bytes()).map_err(in_options_part),
+            None => Ok(T::default()),
+        }
+    }
+
+    /// The part both analyses share: model, kinematics, actuator forces, external loads, contact.
+    fn prepare(
+        &self,
+        o: Common,
         registry: &Registry,
         limits: &Limits,
-    ) -> Result<PositionsJob, ApiError> {
-        let options: MultipartOptions = match self.parts.get("options") {
-            Some(t) => parse_json(t.as_bytes()).map_err(in_options_part)?,
-            None => MultipartOptions::default(),
-        };
-        let (model_id, model) = match (&options.model_id, self.parts.get("model")) {
+    ) -> Result<(Prepared, IaaArgs), ApiError> {
+        let (model_id, model) = match (o.model_id, self.parts.get("model")) {
             (Some(id), None) => {
                 let entry = registry.get(id).ok_or_else(|| ApiError::UnknownModel {
                     id: id.clone(),
@@ -205,9 +231,37 @@ impl Parts {
         )?;
         let external = ExternalLoads::from_parts(specs, data).map_err(|e| lib(e.into()))?;
         let mut iaa = IaaArgs {
-            angles: options.angle_unit.map(|a| a.unit()),
+            angles: o.angle_unit.map(|a| a.unit()),
             ..IaaArgs::default()
         };
+        crate::service::request::apply_contact(o.contact, &mut iaa);
+        let model_name = model.name.clone();
+        let inputs = TrialInputs::new(model, q, u, ud, external, &iaa).map_err(lib)?;
+        Ok((
+            Prepared {
+                model_id,
+                model_name,
+                inputs,
+                forces,
+                options_at: "options#",
+            },
+            iaa,
+        ))
+    }
+
+    /// The induced position analysis of these parts.
+    pub fn into_positions_job(
+        self,
+        registry: &Registry,
+        limits: &Limits,
+    ) -> Result<PositionsJob, ApiError> {
+        let options: MultipartOptions = self.options()?;
+        let common = Common {
+            model_id: &options.model_id,
+            angle_unit: options.angle_unit,
+            contact: &options.contact,
+        };
+        let (prepared, iaa) = self.prepare(common, registry, limits)?;
         let po = PositionsOptions {
             contact: options.contact.clone(),
             interval: options.interval.clone(),
@@ -219,20 +273,37 @@ impl Parts {
             induced_velocities: options.induced_velocities,
             residual_threshold_deg: options.residual_threshold_deg,
         };
-        crate::service::request::apply_contact(&po.contact, &mut iaa);
-        let model_name = model.name.clone();
-        let inputs = TrialInputs::new(model, q, u, ud, external, &iaa).map_err(lib)?;
         let (args, overrides) = positions_args(&po, iaa, "options#").map_err(in_options_part)?;
         Ok(PositionsJob {
-            prepared: Prepared {
-                model_id,
-                model_name,
-                inputs,
-                forces,
-            },
+            prepared,
             overrides,
             args,
         })
+    }
+
+    /// The induced acceleration analysis of these parts.
+    pub fn into_iaa_job(self, registry: &Registry, limits: &Limits) -> Result<IaaJob, ApiError> {
+        let options: IaaMultipartOptions = self.options()?;
+        let common = Common {
+            model_id: &options.model_id,
+            angle_unit: options.angle_unit,
+            contact: &options.contact,
+        };
+        let (prepared, _) = self.prepare(common, registry, limits)?;
+        let job = iaa_job(
+            prepared,
+            options.interval,
+            options.joint_moments,
+            "options#",
+        )
+        .map_err(in_options_part)?;
+        if !job.joint_moments && job.prepared.forces.is_none() {
+            return Err(bad(
+                "part 'forces' (actuator forces .sto, e.g. Actuation_force.sto) is missing: it is required unless options.joint_moments is true",
+                Some("forces"),
+            ));
+        }
+        Ok(job)
     }
 }
 

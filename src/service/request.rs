@@ -211,7 +211,7 @@ pub struct PositionsRequest {
     pub residual_threshold_deg: Option<f64>,
 }
 
-/// `POST /v1/induced-accelerations`.
+/// `POST /v1/induced-accelerations` (JSON).
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct IaaRequest {
@@ -246,6 +246,9 @@ pub struct Prepared {
     pub model_name: String,
     pub inputs: TrialInputs,
     pub forces: Option<Storage>,
+    /// Where the request's options are, for locating the analysis' errors: `""` (the JSON
+    /// body) or `"options#"` (the multipart `options` part).
+    pub options_at: &'static str,
 }
 
 /// A valid induced position analysis.
@@ -664,6 +667,7 @@ fn prepare(
             model_name,
             inputs,
             forces,
+            options_at: "",
         },
         args,
     ))
@@ -805,6 +809,39 @@ impl PositionsRequest {
     }
 }
 
+/// The frames and mode of an induced acceleration analysis (the JSON body's fields, or the
+/// multipart `options` part's): pointers under `prefix`. The check that actuator forces are
+/// given unless `joint_moments` is the caller's (a field of the body, or a part).
+pub fn iaa_job(
+    prepared: Prepared,
+    interval: Option<IntervalJson>,
+    joint_moments: Option<bool>,
+    prefix: &str,
+) -> Result<IaaJob, ApiError> {
+    let i = interval.unwrap_or_default();
+    if i.start_event.is_some() || i.end_event.is_some() {
+        return Err(ApiError::invalid(
+            "bad-interval",
+            "induced accelerations take from_s/to_s or times_s (events are for induced positions)",
+            format!("{prefix}/interval"),
+        ));
+    }
+    if i.times_s.is_some() && (i.from_s.is_some() || i.to_s.is_some()) {
+        return Err(ApiError::invalid(
+            "bad-interval",
+            "give from_s/to_s or times_s, not both",
+            format!("{prefix}/interval"),
+        ));
+    }
+    Ok(IaaJob {
+        prepared,
+        from: i.from_s,
+        to: i.to_s,
+        times: i.times_s.unwrap_or_default(),
+        joint_moments: joint_moments.unwrap_or(false),
+    })
+}
+
 impl IaaRequest {
     pub fn into_job(self, registry: &Registry, limits: &Limits) -> Result<IaaJob, ApiError> {
         let (prepared, _) = prepare(
@@ -816,35 +853,14 @@ impl IaaRequest {
             registry,
             limits,
         )?;
-        let i = self.interval.unwrap_or_default();
-        if i.start_event.is_some() || i.end_event.is_some() {
-            return Err(ApiError::invalid(
-                "bad-interval",
-                "induced accelerations take from_s/to_s or times_s (events are for induced positions)",
-                "/interval",
-            ));
-        }
-        if i.times_s.is_some() && (i.from_s.is_some() || i.to_s.is_some()) {
-            return Err(ApiError::invalid(
-                "bad-interval",
-                "give from_s/to_s or times_s, not both",
-                "/interval",
-            ));
-        }
-        let joint_moments = self.joint_moments.unwrap_or(false);
-        if !joint_moments && prepared.forces.is_none() {
+        let job = iaa_job(prepared, self.interval, self.joint_moments, "")?;
+        if !job.joint_moments && job.prepared.forces.is_none() {
             return Err(ApiError::invalid(
                 "missing-input",
                 "actuator_forces are required unless joint_moments is true",
                 "/actuator_forces",
             ));
         }
-        Ok(IaaJob {
-            prepared,
-            from: i.from_s,
-            to: i.to_s,
-            times: i.times_s.unwrap_or_default(),
-            joint_moments,
-        })
+        Ok(job)
     }
 }

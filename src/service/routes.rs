@@ -16,7 +16,7 @@ use crate::commands::iaa::{problem_for_rows, report, run_problem_parallel, selec
 use crate::service::app::AppState;
 use crate::service::error::{parse_json, ApiError, Location};
 use crate::service::models::{describe, summary};
-use crate::service::multipart::read_parts;
+use crate::service::multipart::{read_parts, Parts};
 use crate::service::pool::PoolError;
 use crate::service::request::{
     locate, parse_inline_at, IaaJob, IaaRequest, InspectRequest, PositionsJob, PositionsRequest,
@@ -141,7 +141,7 @@ fn with_computed_by(mut doc: Value, p: &Prepared) -> Value {
 pub fn run_positions(job: PositionsJob) -> Result<Value, ApiError> {
     let p = &job.prepared;
     let out = analyze(&p.inputs, p.forces.as_ref(), &job.overrides, &job.args).map_err(|e| {
-        let at = locate(&e, "");
+        let at = locate(&e, p.options_at);
         ApiError::library(e, at)
     })?;
     Ok(with_computed_by(out.document, p))
@@ -151,7 +151,7 @@ pub fn run_positions(job: PositionsJob) -> Result<Value, ApiError> {
 pub fn run_iaa(job: IaaJob) -> Result<Value, ApiError> {
     let p = &job.prepared;
     let lib = |e: crate::Error| {
-        let at = locate(&e, "");
+        let at = locate(&e, p.options_at);
         ApiError::library(e, at)
     };
     let rows = select_rows(&p.inputs.kinematics, job.from, job.to, &job.times)
@@ -162,38 +162,19 @@ pub fn run_iaa(job: IaaJob) -> Result<Value, ApiError> {
     Ok(with_computed_by(report(&problem, &run), p))
 }
 
-pub async fn induced_positions(
-    State(state): State<Arc<AppState>>,
+/// An analysis route: a JSON body (`from_json`) or `multipart/form-data` files (`from_parts`),
+/// parsed, run and serialised on the pool.
+async fn analysis(
+    state: Arc<AppState>,
     headers: HeaderMap,
     body: Body,
+    from_json: fn(&AppState, &[u8]) -> Result<Value, ApiError>,
+    from_parts: fn(&AppState, Parts) -> Result<Value, ApiError>,
 ) -> Result<Response, ApiError> {
     let media = media_type(&headers);
-    let bytes = read_body(&state, &headers, body).await?;
-    let panic = test_panic(&state, &headers);
-    let st = state.clone();
-    let out = match media.as_str() {
-        "application/json" => {
-            on_pool(&state, move || {
-                if panic {
-                    panic!("test panic");
-                }
-                let req: PositionsRequest = parse_json(&bytes)?;
-                let job = req.into_job(&st.registry, &st.limits())?;
-                Ok(serde_json::to_vec(&run_positions(job)?).unwrap_or_default())
-            })
-            .await?
-        }
-        "multipart/form-data" => {
-            let parts = read_parts(&headers, bytes).await?;
-            on_pool(&state, move || {
-                if panic {
-                    panic!("test panic");
-                }
-                let job = parts.into_positions_job(&st.registry, &st.limits())?;
-                Ok(serde_json::to_vec(&run_positions(job)?).unwrap_or_default())
-            })
-            .await?
-        }
+    let multipart = match media.as_str() {
+        "application/json" => false,
+        "multipart/form-data" => true,
         _ => {
             return Err(ApiError::UnsupportedMediaType {
                 got: media,
@@ -201,7 +182,46 @@ pub async fn induced_positions(
             })
         }
     };
+    let bytes = read_body(&state, &headers, body).await?;
+    let panic = test_panic(&state, &headers);
+    let st = state.clone();
+    let out = if multipart {
+        let parts = read_parts(&headers, bytes).await?;
+        on_pool(&state, move || {
+            if panic {
+                panic!("test panic");
+            }
+            Ok(serde_json::to_vec(&from_parts(&st, parts)?).unwrap_or_default())
+        })
+        .await?
+    } else {
+        on_pool(&state, move || {
+            if panic {
+                panic!("test panic");
+            }
+            Ok(serde_json::to_vec(&from_json(&st, &bytes)?).unwrap_or_default())
+        })
+        .await?
+    };
     Ok(json_bytes(StatusCode::OK, out))
+}
+
+pub async fn induced_positions(
+    State(state): State<Arc<AppState>>,
+    headers: HeaderMap,
+    body: Body,
+) -> Result<Response, ApiError> {
+    analysis(
+        state,
+        headers,
+        body,
+        |st, bytes| {
+            let req: PositionsRequest = parse_json(bytes)?;
+            run_positions(req.into_job(&st.registry, &st.limits())?)
+        },
+        |st, parts| run_positions(parts.into_positions_job(&st.registry, &st.limits())?),
+    )
+    .await
 }
 
 pub async fn induced_accelerations(
@@ -209,26 +229,17 @@ pub async fn induced_accelerations(
     headers: HeaderMap,
     body: Body,
 ) -> Result<Response, ApiError> {
-    let media = media_type(&headers);
-    if media != "application/json" {
-        return Err(ApiError::UnsupportedMediaType {
-            got: media,
-            accepted: "application/json",
-        });
-    }
-    let bytes = read_body(&state, &headers, body).await?;
-    let panic = test_panic(&state, &headers);
-    let st = state.clone();
-    let out = on_pool(&state, move || {
-        if panic {
-            panic!("test panic");
-        }
-        let req: IaaRequest = parse_json(&bytes)?;
-        let job = req.into_job(&st.registry, &st.limits())?;
-        Ok(serde_json::to_vec(&run_iaa(job)?).unwrap_or_default())
-    })
-    .await?;
-    Ok(json_bytes(StatusCode::OK, out))
+    analysis(
+        state,
+        headers,
+        body,
+        |st, bytes| {
+            let req: IaaRequest = parse_json(bytes)?;
+            run_iaa(req.into_job(&st.registry, &st.limits())?)
+        },
+        |st, parts| run_iaa(parts.into_iaa_job(&st.registry, &st.limits())?),
+    )
+    .await
 }
 
 pub async fn inspect_model(
