@@ -8,7 +8,9 @@ info:
     unless a field name or description says otherwise; rotational kinematics are in the unit declared
     by `angle_unit` and are checked against the data (degrees sent as radians, or the reverse, are
     refused, not guessed). Results have the layout of the CLI's `analyze` / `iaa` output, plus
-    `computed_by` (software version and model). Every error is an RFC 9457 `application/problem+json`
+    `computed_by` (software version and model). Kinematics with coordinates only (inverse-kinematics
+    output) are accepted: their speeds and accelerations are derived as the CLI derives them, after the
+    low-pass filter of the request's `filter`. Every error is an RFC 9457 `application/problem+json`
     document whose `type` is `urn:gaitdecomp:problem:<kind>` (kinds listed under `Problem`).
     When the service is started with `--api-keys-file`, the `/v1` routes need `Authorization: Bearer <key>`.
 servers:
@@ -33,6 +35,7 @@ paths:
             schema: {$ref: '#/components/schemas/InducedPositionsRequest'}
             examples:
               standing: {$ref: '#/components/examples/standing_positions'}
+              standing_from_coordinates: {$ref: '#/components/examples/standing_positions_from_q'}
           multipart/form-data:
             schema: {$ref: '#/components/schemas/InducedPositionsMultipart'}
       responses:
@@ -236,8 +239,8 @@ components:
     Kinematics:
       type: object
       additionalProperties: false
-      required: [time_s, angle_unit, coordinates, speeds, accelerations]
-      description: Generalized coordinates, speeds and accelerations on one time grid, by the model's coordinate names (every unlocked coordinate).
+      required: [time_s, angle_unit, coordinates]
+      description: 'Generalized coordinates, speeds and accelerations on one time grid, by the model''s coordinate names (every unlocked coordinate). Speeds and accelerations both, or neither: then (inverse-kinematics output) q is low-pass filtered as `filter` says (default: zero-lag Butterworth at 6 Hz) and u, u̇ are the exact derivatives of a quintic spline through it, as the CLI does without --speeds/--accelerations; this needs at least 6 uniformly sampled frames.'
       properties:
         time_s: {type: array, items: {type: number}, description: 'Frame times (s), strictly increasing; at most --max-frames.'}
         angle_unit:
@@ -245,8 +248,15 @@ components:
           enum: [deg, rad]
           description: Unit of rotational coordinates (deg or rad), their speeds (deg/s, rad/s) and accelerations (deg/s², rad/s²). Checked against the data; translational coordinates are always m, m/s, m/s².
         coordinates: {$ref: '#/components/schemas/SeriesMap', description: 'q per coordinate: angle_unit (rotational) or m (translational).'}
-        speeds: {$ref: '#/components/schemas/SeriesMap', description: 'u = dq/dt per coordinate: angle_unit/s or m/s.'}
-        accelerations: {$ref: '#/components/schemas/SeriesMap', description: 'du/dt per coordinate: angle_unit/s² or m/s².'}
+        speeds: {$ref: '#/components/schemas/SeriesMap', description: 'u = dq/dt per coordinate: angle_unit/s or m/s (with accelerations, or neither).'}
+        accelerations: {$ref: '#/components/schemas/SeriesMap', description: 'du/dt per coordinate: angle_unit/s² or m/s² (with speeds, or neither).'}
+    Filter:
+      type: object
+      additionalProperties: false
+      description: 'The low-pass filter on q when speeds and accelerations are derived from it (kinematics with coordinates only; refused, 422 bad-option, when they are given): a zero-lag Butterworth (2nd order run forward and backward, 4th order, −3 dB at the cutoff), the CLI''s --filter-hz / --no-filter. Absent: 6 Hz. What was done is said in the induced positions'' processing.kinematics.'
+      properties:
+        enabled: {type: boolean, description: 'false: q is not filtered (the CLI''s --no-filter; then give no cutoff_Hz); default true.'}
+        cutoff_Hz: {type: number, exclusiveMinimum: 0, description: 'Cutoff frequency (Hz), default 6 (the CLI''s --filter-hz). Positive and below 0.802 × the Nyquist frequency of the kinematics (0.401 × their sampling rate, e.g. 24.06 Hz at 60 Hz): each pass filters at cutoff / 0.802, which must stay below Nyquist; otherwise 422 bad-filter at /filter/cutoff_Hz.'}
     ActuatorForces:
       type: object
       additionalProperties: false
@@ -335,6 +345,7 @@ components:
         events: {$ref: '#/components/schemas/Events'}
         induced_velocities: {type: boolean, description: 'Also report induced velocities (deg/s, m/s); default false.'}
         residual_threshold_deg: {type: number, description: 'Reconstruction residual at t1 above which a coordinate is flagged (deg; translations: this /100 in m); default 1.'}
+        filter: {$ref: '#/components/schemas/Filter'}
     InducedAccelerationsRequest:
       type: object
       additionalProperties: false
@@ -347,6 +358,7 @@ components:
         contact: {$ref: '#/components/schemas/Contact'}
         interval: {$ref: '#/components/schemas/IaaInterval'}
         joint_moments: {type: boolean, description: 'Decompose by net joint moment (inverse dynamics with the measured loads) instead of by actuator; default false.'}
+        filter: {$ref: '#/components/schemas/Filter'}
     MultipartOptions:
       type: object
       additionalProperties: false
@@ -355,6 +367,7 @@ components:
         model_id: {type: string, description: A registered model id (instead of the model part).}
         angle_unit: {type: string, enum: [deg, rad], description: 'Unit of the files'' rotational columns, overriding their inDegrees header (checked against the data).'}
         contact: {$ref: '#/components/schemas/Contact'}
+        filter: {$ref: '#/components/schemas/Filter'}
         interval: {$ref: '#/components/schemas/PositionsInterval'}
         side: {type: string, enum: [r, l], description: Swing side.}
         stride: {type: integer, minimum: 1, description: Frame stride.}
@@ -371,20 +384,21 @@ components:
         model_id: {type: string, description: A registered model id (instead of the model part).}
         angle_unit: {type: string, enum: [deg, rad], description: 'Unit of the files'' rotational columns, overriding their inDegrees header (checked against the data).'}
         contact: {$ref: '#/components/schemas/Contact'}
+        filter: {$ref: '#/components/schemas/Filter'}
         interval: {$ref: '#/components/schemas/IaaInterval'}
         joint_moments: {type: boolean, description: 'Decompose by net joint moment instead of by actuator (then the forces part is not needed); default false.'}
     InducedPositionsMultipart:
       type: object
       additionalProperties: false
-      required: [kinematics, speeds, accelerations, external_loads, grf]
+      required: [kinematics, external_loads, grf]
       description: 'The files a lab has, each part at most once (a missing, repeated or unknown part: 400 invalid-multipart naming the part).'
       properties:
         options: {$ref: '#/components/schemas/MultipartOptions'}
         model: {type: string, format: binary, description: 'The .osim (or options.model_id).'}
         actuators: {type: string, format: binary, description: CMC/RRA actuator .xml.}
-        kinematics: {type: string, format: binary, description: 'q .sto/.mot (e.g. CMC Kinematics_q.sto).'}
-        speeds: {type: string, format: binary, description: u .sto on the same grid.}
-        accelerations: {type: string, format: binary, description: du/dt .sto on the same grid.}
+        kinematics: {type: string, format: binary, description: 'q .sto/.mot (e.g. CMC Kinematics_q.sto, or the IK .mot alone: then u and u̇ are derived from it, see options.filter).'}
+        speeds: {type: string, format: binary, description: 'u .sto on the same grid (with accelerations, or neither).'}
+        accelerations: {type: string, format: binary, description: 'du/dt .sto on the same grid (with speeds, or neither).'}
         forces: {type: string, format: binary, description: 'Actuator forces .sto (N, N·m), e.g. Actuation_force.sto.'}
         external_loads: {type: string, format: binary, description: ExternalLoads .xml (its datafile is the grf part).}
         grf: {type: string, format: binary, description: The ground reaction data .mot named by the ExternalLoads datafile.}
@@ -392,15 +406,15 @@ components:
     InducedAccelerationsMultipart:
       type: object
       additionalProperties: false
-      required: [kinematics, speeds, accelerations, external_loads, grf]
+      required: [kinematics, external_loads, grf]
       description: 'The parts of the induced positions multipart, each at most once (a missing, repeated or unknown part: 400 invalid-multipart naming the part); forces is required unless options.joint_moments.'
       properties:
         options: {$ref: '#/components/schemas/InducedAccelerationsMultipartOptions'}
         model: {type: string, format: binary, description: 'The .osim (or options.model_id).'}
         actuators: {type: string, format: binary, description: CMC/RRA actuator .xml.}
-        kinematics: {type: string, format: binary, description: 'q .sto/.mot (e.g. CMC Kinematics_q.sto).'}
-        speeds: {type: string, format: binary, description: u .sto on the same grid.}
-        accelerations: {type: string, format: binary, description: du/dt .sto on the same grid.}
+        kinematics: {type: string, format: binary, description: 'q .sto/.mot (e.g. CMC Kinematics_q.sto, or the IK .mot alone: then u and u̇ are derived from it, see options.filter).'}
+        speeds: {type: string, format: binary, description: 'u .sto on the same grid (with accelerations, or neither).'}
+        accelerations: {type: string, format: binary, description: 'du/dt .sto on the same grid (with speeds, or neither).'}
         forces: {type: string, format: binary, description: 'Actuator forces .sto (N, N·m), e.g. Actuation_force.sto; required unless options.joint_moments.'}
         external_loads: {type: string, format: binary, description: ExternalLoads .xml (its datafile is the grf part).}
         grf: {type: string, format: binary, description: The ground reaction data .mot named by the ExternalLoads datafile.}
@@ -503,7 +517,8 @@ components:
         unknown-body, missing-input, bad-interval, bad-option, invalid-encoding (422), the library's kinds (422):
         model-xml, model-unsupported, model-invalid, model-missing-reference, storage-file, external-loads-file,
         missing-coordinate, missing-actuator, unknown-actuator, unknown-contact-body, time-out-of-range,
-        time-grids-do-not-overlap, event-not-found, invalid-groups, ...; unknown-model and not-found (404),
+        time-grids-do-not-overlap, event-not-found, invalid-groups, bad-filter, too-few-frames,
+        irregular-sampling, ...; unknown-model and not-found (404),
         method-not-allowed (405), unsupported-media-type (415), body-too-large and limit-exceeded (413),
         unauthorized (401), forbidden (403), overloaded and shutting-down (503), deadline-exceeded (504),
         internal-error (500).
@@ -525,6 +540,8 @@ components:
   examples:
     standing_positions:
       value: {"model": {"id": "gaitdecomp-default-23dof"}, "kinematics": {"time_s": [0.0, 0.01, 0.02], "angle_unit": "rad", "coordinates": {"pelvis_tilt": [0.0, 0.0, 0.0], "pelvis_list": [0.0, 0.0, 0.0], "pelvis_rotation": [0.0, 0.0, 0.0], "pelvis_tx": [0.0, 0.0, 0.0], "pelvis_ty": [1.018109, 1.018109, 1.018109], "pelvis_tz": [0.0, 0.0, 0.0], "hip_flexion_r": [0.0, 0.0, 0.0], "hip_adduction_r": [0.0, 0.0, 0.0], "hip_rotation_r": [0.0, 0.0, 0.0], "knee_angle_r": [0.0, 0.0, 0.0], "ankle_angle_r": [0.0, 0.0, 0.0], "subtalar_angle_r": [0.0, 0.0, 0.0], "mtp_angle_r": [0.0, 0.0, 0.0], "hip_flexion_l": [0.0, 0.0, 0.0], "hip_adduction_l": [0.0, 0.0, 0.0], "hip_rotation_l": [0.0, 0.0, 0.0], "knee_angle_l": [0.0, 0.0, 0.0], "ankle_angle_l": [0.0, 0.0, 0.0], "subtalar_angle_l": [0.0, 0.0, 0.0], "mtp_angle_l": [0.0, 0.0, 0.0], "lumbar_extension": [0.0, 0.0, 0.0], "lumbar_bending": [0.0, 0.0, 0.0], "lumbar_rotation": [0.0, 0.0, 0.0]}, "speeds": {"pelvis_tilt": [0.0, 0.0, 0.0], "pelvis_list": [0.0, 0.0, 0.0], "pelvis_rotation": [0.0, 0.0, 0.0], "pelvis_tx": [0.0, 0.0, 0.0], "pelvis_ty": [0.0, 0.0, 0.0], "pelvis_tz": [0.0, 0.0, 0.0], "hip_flexion_r": [0.0, 0.0, 0.0], "hip_adduction_r": [0.0, 0.0, 0.0], "hip_rotation_r": [0.0, 0.0, 0.0], "knee_angle_r": [0.0, 0.0, 0.0], "ankle_angle_r": [0.0, 0.0, 0.0], "subtalar_angle_r": [0.0, 0.0, 0.0], "mtp_angle_r": [0.0, 0.0, 0.0], "hip_flexion_l": [0.0, 0.0, 0.0], "hip_adduction_l": [0.0, 0.0, 0.0], "hip_rotation_l": [0.0, 0.0, 0.0], "knee_angle_l": [0.0, 0.0, 0.0], "ankle_angle_l": [0.0, 0.0, 0.0], "subtalar_angle_l": [0.0, 0.0, 0.0], "mtp_angle_l": [0.0, 0.0, 0.0], "lumbar_extension": [0.0, 0.0, 0.0], "lumbar_bending": [0.0, 0.0, 0.0], "lumbar_rotation": [0.0, 0.0, 0.0]}, "accelerations": {"pelvis_tilt": [0.0, 0.0, 0.0], "pelvis_list": [0.0, 0.0, 0.0], "pelvis_rotation": [0.0, 0.0, 0.0], "pelvis_tx": [0.0, 0.0, 0.0], "pelvis_ty": [0.0, 0.0, 0.0], "pelvis_tz": [0.0, 0.0, 0.0], "hip_flexion_r": [0.0, 0.0, 0.0], "hip_adduction_r": [0.0, 0.0, 0.0], "hip_rotation_r": [0.0, 0.0, 0.0], "knee_angle_r": [0.0, 0.0, 0.0], "ankle_angle_r": [0.0, 0.0, 0.0], "subtalar_angle_r": [0.0, 0.0, 0.0], "mtp_angle_r": [0.0, 0.0, 0.0], "hip_flexion_l": [0.0, 0.0, 0.0], "hip_adduction_l": [0.0, 0.0, 0.0], "hip_rotation_l": [0.0, 0.0, 0.0], "knee_angle_l": [0.0, 0.0, 0.0], "ankle_angle_l": [0.0, 0.0, 0.0], "subtalar_angle_l": [0.0, 0.0, 0.0], "mtp_angle_l": [0.0, 0.0, 0.0], "lumbar_extension": [0.0, 0.0, 0.0], "lumbar_bending": [0.0, 0.0, 0.0], "lumbar_rotation": [0.0, 0.0, 0.0]}}, "external_loads": {"time_s": [0.0, 0.005, 0.01, 0.015, 0.02, 0.025], "forces": [{"name": "right", "applied_to_body": "calcn_r", "force_expressed_in_body": "ground", "point_expressed_in_body": "ground", "force_N": {"x": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0], "y": [367.749375, 367.749375, 367.749375, 367.749375, 367.749375, 367.749375], "z": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]}, "point_m": {"x": [-0.0467, -0.0467, -0.0467, -0.0467, -0.0467, -0.0467], "y": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0], "z": [0.0865, 0.0865, 0.0865, 0.0865, 0.0865, 0.0865]}, "torque_Nm": {"x": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0], "y": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0], "z": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]}}, {"name": "left", "applied_to_body": "calcn_l", "force_expressed_in_body": "ground", "point_expressed_in_body": "ground", "force_N": {"x": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0], "y": [367.749375, 367.749375, 367.749375, 367.749375, 367.749375, 367.749375], "z": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]}, "point_m": {"x": [-0.0467, -0.0467, -0.0467, -0.0467, -0.0467, -0.0467], "y": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0], "z": [-0.0865, -0.0865, -0.0865, -0.0865, -0.0865, -0.0865]}, "torque_Nm": {"x": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0], "y": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0], "z": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]}}]}, "contact": {"model": "rolling", "force_threshold_N": 10, "switching_rule": "norm"}, "interval": {"from_s": 0.0, "to_s": 0.02}, "side": "r", "integration": "trapezoid", "induced_velocities": true, "residual_threshold_deg": 1.0}
+    standing_positions_from_q:
+      value: {"model": {"id": "gaitdecomp-default-23dof"}, "kinematics": {"time_s": [0.0, 0.01, 0.02, 0.03, 0.04, 0.05, 0.06, 0.07], "angle_unit": "rad", "coordinates": {"pelvis_tilt": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0], "pelvis_list": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0], "pelvis_rotation": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0], "pelvis_tx": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0], "pelvis_ty": [1.018109, 1.018109, 1.018109, 1.018109, 1.018109, 1.018109, 1.018109, 1.018109], "pelvis_tz": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0], "hip_flexion_r": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0], "hip_adduction_r": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0], "hip_rotation_r": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0], "knee_angle_r": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0], "ankle_angle_r": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0], "subtalar_angle_r": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0], "mtp_angle_r": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0], "hip_flexion_l": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0], "hip_adduction_l": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0], "hip_rotation_l": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0], "knee_angle_l": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0], "ankle_angle_l": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0], "subtalar_angle_l": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0], "mtp_angle_l": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0], "lumbar_extension": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0], "lumbar_bending": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0], "lumbar_rotation": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]}}, "external_loads": {"time_s": [0.0, 0.01, 0.02, 0.03, 0.04, 0.05, 0.06, 0.07, 0.08], "forces": [{"name": "right", "applied_to_body": "calcn_r", "force_expressed_in_body": "ground", "point_expressed_in_body": "ground", "force_N": {"x": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0], "y": [367.749375, 367.749375, 367.749375, 367.749375, 367.749375, 367.749375, 367.749375, 367.749375, 367.749375], "z": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]}, "point_m": {"x": [-0.0467, -0.0467, -0.0467, -0.0467, -0.0467, -0.0467, -0.0467, -0.0467, -0.0467], "y": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0], "z": [0.0865, 0.0865, 0.0865, 0.0865, 0.0865, 0.0865, 0.0865, 0.0865, 0.0865]}, "torque_Nm": {"x": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0], "y": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0], "z": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]}}, {"name": "left", "applied_to_body": "calcn_l", "force_expressed_in_body": "ground", "point_expressed_in_body": "ground", "force_N": {"x": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0], "y": [367.749375, 367.749375, 367.749375, 367.749375, 367.749375, 367.749375, 367.749375, 367.749375, 367.749375], "z": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]}, "point_m": {"x": [-0.0467, -0.0467, -0.0467, -0.0467, -0.0467, -0.0467, -0.0467, -0.0467, -0.0467], "y": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0], "z": [-0.0865, -0.0865, -0.0865, -0.0865, -0.0865, -0.0865, -0.0865, -0.0865, -0.0865]}, "torque_Nm": {"x": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0], "y": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0], "z": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]}}]}, "filter": {"cutoff_Hz": 8}, "contact": {"model": "rolling"}, "interval": {"from_s": 0.01, "to_s": 0.06}, "side": "r"}
     standing_accelerations:
       value: {"model": {"id": "gaitdecomp-default-23dof"}, "kinematics": {"time_s": [0.0, 0.01, 0.02], "angle_unit": "rad", "coordinates": {"pelvis_tilt": [0.0, 0.0, 0.0], "pelvis_list": [0.0, 0.0, 0.0], "pelvis_rotation": [0.0, 0.0, 0.0], "pelvis_tx": [0.0, 0.0, 0.0], "pelvis_ty": [1.018109, 1.018109, 1.018109], "pelvis_tz": [0.0, 0.0, 0.0], "hip_flexion_r": [0.0, 0.0, 0.0], "hip_adduction_r": [0.0, 0.0, 0.0], "hip_rotation_r": [0.0, 0.0, 0.0], "knee_angle_r": [0.0, 0.0, 0.0], "ankle_angle_r": [0.0, 0.0, 0.0], "subtalar_angle_r": [0.0, 0.0, 0.0], "mtp_angle_r": [0.0, 0.0, 0.0], "hip_flexion_l": [0.0, 0.0, 0.0], "hip_adduction_l": [0.0, 0.0, 0.0], "hip_rotation_l": [0.0, 0.0, 0.0], "knee_angle_l": [0.0, 0.0, 0.0], "ankle_angle_l": [0.0, 0.0, 0.0], "subtalar_angle_l": [0.0, 0.0, 0.0], "mtp_angle_l": [0.0, 0.0, 0.0], "lumbar_extension": [0.0, 0.0, 0.0], "lumbar_bending": [0.0, 0.0, 0.0], "lumbar_rotation": [0.0, 0.0, 0.0]}, "speeds": {"pelvis_tilt": [0.0, 0.0, 0.0], "pelvis_list": [0.0, 0.0, 0.0], "pelvis_rotation": [0.0, 0.0, 0.0], "pelvis_tx": [0.0, 0.0, 0.0], "pelvis_ty": [0.0, 0.0, 0.0], "pelvis_tz": [0.0, 0.0, 0.0], "hip_flexion_r": [0.0, 0.0, 0.0], "hip_adduction_r": [0.0, 0.0, 0.0], "hip_rotation_r": [0.0, 0.0, 0.0], "knee_angle_r": [0.0, 0.0, 0.0], "ankle_angle_r": [0.0, 0.0, 0.0], "subtalar_angle_r": [0.0, 0.0, 0.0], "mtp_angle_r": [0.0, 0.0, 0.0], "hip_flexion_l": [0.0, 0.0, 0.0], "hip_adduction_l": [0.0, 0.0, 0.0], "hip_rotation_l": [0.0, 0.0, 0.0], "knee_angle_l": [0.0, 0.0, 0.0], "ankle_angle_l": [0.0, 0.0, 0.0], "subtalar_angle_l": [0.0, 0.0, 0.0], "mtp_angle_l": [0.0, 0.0, 0.0], "lumbar_extension": [0.0, 0.0, 0.0], "lumbar_bending": [0.0, 0.0, 0.0], "lumbar_rotation": [0.0, 0.0, 0.0]}, "accelerations": {"pelvis_tilt": [0.0, 0.0, 0.0], "pelvis_list": [0.0, 0.0, 0.0], "pelvis_rotation": [0.0, 0.0, 0.0], "pelvis_tx": [0.0, 0.0, 0.0], "pelvis_ty": [0.0, 0.0, 0.0], "pelvis_tz": [0.0, 0.0, 0.0], "hip_flexion_r": [0.0, 0.0, 0.0], "hip_adduction_r": [0.0, 0.0, 0.0], "hip_rotation_r": [0.0, 0.0, 0.0], "knee_angle_r": [0.0, 0.0, 0.0], "ankle_angle_r": [0.0, 0.0, 0.0], "subtalar_angle_r": [0.0, 0.0, 0.0], "mtp_angle_r": [0.0, 0.0, 0.0], "hip_flexion_l": [0.0, 0.0, 0.0], "hip_adduction_l": [0.0, 0.0, 0.0], "hip_rotation_l": [0.0, 0.0, 0.0], "knee_angle_l": [0.0, 0.0, 0.0], "ankle_angle_l": [0.0, 0.0, 0.0], "subtalar_angle_l": [0.0, 0.0, 0.0], "mtp_angle_l": [0.0, 0.0, 0.0], "lumbar_extension": [0.0, 0.0, 0.0], "lumbar_bending": [0.0, 0.0, 0.0], "lumbar_rotation": [0.0, 0.0, 0.0]}}, "external_loads": {"time_s": [0.0, 0.005, 0.01, 0.015, 0.02, 0.025], "forces": [{"name": "right", "applied_to_body": "calcn_r", "force_expressed_in_body": "ground", "point_expressed_in_body": "ground", "force_N": {"x": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0], "y": [367.749375, 367.749375, 367.749375, 367.749375, 367.749375, 367.749375], "z": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]}, "point_m": {"x": [-0.0467, -0.0467, -0.0467, -0.0467, -0.0467, -0.0467], "y": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0], "z": [0.0865, 0.0865, 0.0865, 0.0865, 0.0865, 0.0865]}, "torque_Nm": {"x": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0], "y": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0], "z": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]}}, {"name": "left", "applied_to_body": "calcn_l", "force_expressed_in_body": "ground", "point_expressed_in_body": "ground", "force_N": {"x": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0], "y": [367.749375, 367.749375, 367.749375, 367.749375, 367.749375, 367.749375], "z": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]}, "point_m": {"x": [-0.0467, -0.0467, -0.0467, -0.0467, -0.0467, -0.0467], "y": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0], "z": [-0.0865, -0.0865, -0.0865, -0.0865, -0.0865, -0.0865]}, "torque_Nm": {"x": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0], "y": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0], "z": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]}}]}, "contact": {"model": "rolling"}, "interval": {"times_s": [0.01]}, "joint_moments": true}
     inspect_pendulum:

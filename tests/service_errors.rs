@@ -81,6 +81,49 @@ fn iaa_mp(f: impl FnOnce(&mut Vec<(&'static str, String)>)) -> Body {
     Body::Multipart(p)
 }
 
+/// Coordinates only (speeds and accelerations derived from them): 8 frames at 100 Hz.
+fn q_only_base() -> Value {
+    let mut v = standing_request(8, Some(20.0));
+    let k = v["kinematics"].as_object_mut().unwrap();
+    k.remove("speeds");
+    k.remove("accelerations");
+    v
+}
+
+fn q_only(f: impl FnOnce(&mut Value)) -> Body {
+    let mut v = q_only_base();
+    f(&mut v);
+    Body::Json(v)
+}
+
+/// The same as IAA JSON (no positions-only field).
+fn q_only_iaa(f: impl FnOnce(&mut Value)) -> Body {
+    q_only(|v| {
+        v.as_object_mut().unwrap().remove("side");
+        f(v)
+    })
+}
+
+/// The coordinates-only trial as multipart files (kinematics part only).
+fn q_only_mp(f: impl FnOnce(&mut Vec<(&'static str, String)>)) -> Body {
+    let dir = scratch("errors-q-only");
+    let t = write_trial_files(&standing_request(8, Some(20.0)), &dir);
+    let read = |p: &std::path::Path| std::fs::read_to_string(p).unwrap();
+    let mut parts = vec![
+        (
+            "options",
+            json!({"model_id": "gaitdecomp-default-23dof"}).to_string(),
+        ),
+        ("kinematics", read(&t.q)),
+        ("forces", read(t.forces.as_ref().unwrap())),
+        ("external_loads", read(&t.grf_xml)),
+        ("grf", read(&t.grf_mot)),
+    ];
+    let _ = std::fs::remove_dir_all(dir);
+    f(&mut parts);
+    Body::Multipart(parts)
+}
+
 fn set_part(p: &mut [(&'static str, String)], name: &str, text: String) {
     for x in p.iter_mut() {
         if x.0 == name {
@@ -189,6 +232,30 @@ fn cases() -> Vec<Case> {
         c("IAA multipart: bad actuator file", IAA, iaa_mp(|p| p.push(("actuators", "<OpenSimDocument><ForceSet><objects><CoordinateActuator name=\"r\"><coordinate>nope</coordinate></CoordinateActuator></objects></ForceSet></OpenSimDocument>".into()))), 422, "model-missing-reference", Some("actuators")),
         c("IAA multipart: inline model not XML", IAA, iaa_mp(|p| { set_part(p, "options", "{}".into()); p.push(("model", "this is not xml".into())); }), 422, "model-xml", Some("model")),
         c("IAA multipart: unknown model id", IAA, iaa_mp(|p| set_part(p, "options", json!({"model_id": "nope"}).to_string())), 404, "unknown-model", None),
+        c("IAA multipart: filter with speeds given", IAA, iaa_mp(|p| set_part(p, "options", json!({"model_id": "gaitdecomp-default-23dof", "filter": {"cutoff_Hz": 8}}).to_string())), 422, "bad-option", Some("/filter")),
+        c("IAA multipart: filter cutoff above Nyquist", IAA, q_only_mp(|p| set_part(p, "options", json!({"model_id": "gaitdecomp-default-23dof", "filter": {"cutoff_Hz": 60}}).to_string())), 422, "bad-filter", Some("/filter/cutoff_Hz")),
+        c("IAA multipart: filter cutoff zero", IAA, q_only_mp(|p| set_part(p, "options", json!({"model_id": "gaitdecomp-default-23dof", "filter": {"cutoff_Hz": 0}}).to_string())), 422, "bad-filter", Some("/filter/cutoff_Hz")),
+        c("IAA multipart: speeds without accelerations", IAA, q_only_mp(|p| { let q = p[1].1.clone(); p.push(("speeds", q)); }), 400, "invalid-multipart", Some("accelerations")),
+        c("IAA filter cutoff above Nyquist", IAA, q_only_iaa(|v| v["filter"] = json!({"cutoff_Hz": 80})), 422, "bad-filter", Some("/filter/cutoff_Hz")),
+        c("IAA filter cutoff negative", IAA, q_only_iaa(|v| v["filter"] = json!({"cutoff_Hz": -6})), 422, "bad-filter", Some("/filter/cutoff_Hz")),
+        c("IAA filter with speeds given", IAA, with(|v| { v.as_object_mut().unwrap().remove("side"); v["filter"] = json!({"enabled": false}); }), 422, "bad-option", Some("/filter")),
+        c("filter cutoff zero", IP, q_only(|v| v["filter"] = json!({"cutoff_Hz": 0})), 422, "bad-filter", Some("/filter/cutoff_Hz")),
+        c("filter cutoff negative", IP, q_only(|v| v["filter"] = json!({"cutoff_Hz": -1.5})), 422, "bad-filter", Some("/filter/cutoff_Hz")),
+        c("filter cutoff at Nyquist", IP, q_only(|v| v["filter"] = json!({"cutoff_Hz": 50})), 422, "bad-filter", Some("/filter/cutoff_Hz")),
+        c("filter cutoff below Nyquist but above the double-pass bound", IP, q_only(|v| v["filter"] = json!({"cutoff_Hz": 45})), 422, "bad-filter", Some("/filter/cutoff_Hz")),
+        c("filter cutoff huge", IP, q_only(|v| v["filter"] = json!({"cutoff_Hz": 1e300})), 422, "bad-filter", Some("/filter/cutoff_Hz")),
+        c("filter cutoff infinite", IP, Body::Raw("application/json", br#"{"model": {"id": "gaitdecomp-default-23dof"}, "filter": {"cutoff_Hz": 1e999}}"#.to_vec()), 400, "invalid-json", None),
+        c("filter cutoff a string", IP, q_only(|v| v["filter"] = json!({"cutoff_Hz": "6 Hz"})), 422, "invalid-field", Some("/filter/cutoff_Hz")),
+        c("filter unknown field", IP, q_only(|v| v["filter"] = json!({"order": 4})), 422, "invalid-field", Some("/filter")),
+        c("filter disabled with a cutoff", IP, q_only(|v| v["filter"] = json!({"enabled": false, "cutoff_Hz": 6})), 422, "bad-option", Some("/filter")),
+        c("filter with speeds given", IP, with(|v| v["filter"] = json!({"cutoff_Hz": 6})), 422, "bad-option", Some("/filter")),
+        c("speeds without accelerations", IP, with(|v| { v["kinematics"].as_object_mut().unwrap().remove("accelerations"); }), 422, "missing-input", Some("/kinematics/accelerations")),
+        c("accelerations without speeds", IP, with(|v| { v["kinematics"].as_object_mut().unwrap().remove("speeds"); }), 422, "missing-input", Some("/kinematics/speeds")),
+        c("coordinates only, too few frames", IP, with(|v| { let k = v["kinematics"].as_object_mut().unwrap(); k.remove("speeds"); k.remove("accelerations"); }), 422, "too-few-frames", None),
+        c("coordinates only, irregular sampling", IP, q_only(|v| v["kinematics"]["time_s"] = json!([0.0, 0.01, 0.02, 0.03, 0.05, 0.06, 0.07, 0.08])), 422, "irregular-sampling", None),
+        c("multipart: filter cutoff above Nyquist", IP, q_only_mp(|p| set_part(p, "options", json!({"model_id": "gaitdecomp-default-23dof", "filter": {"cutoff_Hz": 55.5}}).to_string())), 422, "bad-filter", Some("/filter/cutoff_Hz")),
+        c("multipart: filter disabled with a cutoff", IP, q_only_mp(|p| set_part(p, "options", json!({"model_id": "gaitdecomp-default-23dof", "filter": {"enabled": false, "cutoff_Hz": 3}}).to_string())), 422, "bad-option", Some("/filter")),
+        c("multipart: accelerations without speeds", IP, q_only_mp(|p| { let q = p[1].1.clone(); p.push(("accelerations", q)); }), 400, "invalid-multipart", Some("speeds")),
         c("inspect: not XML", INSPECT, Body::Json(json!({"osim": "<<<"})), 422, "model-xml", Some("/osim")),
         c("inspect: unsupported", INSPECT, Body::Json(json!({"osim": UNSUPPORTED})), 422, "model-unsupported", Some("/osim")),
         c("inspect: osim missing", INSPECT, Body::Json(json!({})), 422, "invalid-field", None),

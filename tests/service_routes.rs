@@ -42,13 +42,13 @@ fn cli_on_files(command: &str, files: &TrialFiles, extra: &[&str]) -> Value {
         p(&files.model),
         "--kinematics",
         p(&files.q),
-        "--speeds",
-        p(&files.u),
-        "--accelerations",
-        p(&files.udot),
         "--external-loads",
         p(&files.grf_xml),
     ];
+    // an empty path: speeds and accelerations derived from q (the CLI's path for IK output)
+    if !files.u.as_os_str().is_empty() {
+        a.extend(["--speeds", p(&files.u), "--accelerations", p(&files.udot)]);
+    }
     if let Some(f) = &files.forces {
         a.extend(["--forces", p(f)]);
     }
@@ -161,6 +161,14 @@ fn spec_examples_are_real_requests() {
     assert_eq!(s, 200, "{b}");
     assert!(b["joint_moment_decomposition"]["induced_velocities"].is_object());
     assert_eq!(b["events"]["side"], "r");
+    let (s, _, b) = post_json(
+        &format!("{}/v1/induced-positions", server.url()),
+        &example("standing_positions_from_q"),
+    );
+    assert_eq!(s, 200, "{b}");
+    let processing = b["processing"]["kinematics"].as_str().unwrap();
+    assert!(processing.contains("cutoff 8 Hz"), "{processing}");
+    assert_eq!(b["method"]["n_frames"], 6);
     let (s, _, b) = post_json(
         &format!("{}/v1/induced-accelerations", server.url()),
         &example("standing_accelerations"),
@@ -669,4 +677,194 @@ fn shared_gait2354_induced_accelerations_json_and_multipart_equal_the_cli() {
         "multipart route differs from the CLI on gait2354"
     );
     assert_eq!(mp["computed_by"], body["computed_by"]);
+}
+
+/// A JSON request with the coordinates only (speeds and accelerations dropped).
+fn q_only(mut req: Value) -> Value {
+    let k = req["kinematics"].as_object_mut().unwrap();
+    k.remove("speeds");
+    k.remove("accelerations");
+    req
+}
+
+#[test]
+fn coordinates_only_requests_are_filtered_as_the_cli_filters() {
+    let (files, act) = default_swing_files();
+    let q_files = files.without_rates();
+    let server = start(|_| {});
+    let iaa_url = format!("{}/v1/induced-accelerations", server.url());
+    let ip_url = format!("{}/v1/induced-positions", server.url());
+    let base = {
+        let mut r = q_only(default_swing_request(&files, &act));
+        r["contact"] = json!({"model": "weld", "bodies": ["calcn_l"]});
+        r
+    };
+    let common = [
+        "--actuators",
+        p(&act),
+        "--contact",
+        "weld",
+        "--contact-bodies",
+        "calcn_l",
+    ];
+    // (the request's filter, the CLI's flags, what processing.kinematics says)
+    let variants: [(Option<Value>, &[&str], &str); 3] = [
+        (
+            Some(json!({"cutoff_Hz": 8.5})),
+            &["--filter-hz", "8.5"],
+            "cutoff 8.5 Hz",
+        ),
+        (
+            Some(json!({"enabled": false})),
+            &["--no-filter"],
+            "q not filtered",
+        ),
+        (None, &[], "cutoff 6 Hz"),
+    ];
+    let mut seen: Vec<Value> = Vec::new();
+    for (filter, flags, says) in variants {
+        let mut req = base.clone();
+        if let Some(f) = &filter {
+            req["filter"] = f.clone();
+        }
+        // induced accelerations, JSON
+        let mut a: Vec<&str> = common.to_vec();
+        a.extend(["--from", "0.05", "--to", "0.07"]);
+        a.extend(flags);
+        let cli_iaa = cli_on_files("iaa", &q_files, &a);
+        let mut r = req.clone();
+        r["interval"] = json!({"from_s": 0.05, "to_s": 0.07});
+        let (s, _, body) = post_json(&iaa_url, &r);
+        assert_eq!(s, 200, "{filter:?}: {body}");
+        assert_eq!(
+            numbers(&body),
+            numbers(&cli_iaa),
+            "{filter:?}: induced accelerations (JSON) differ from the CLI"
+        );
+        // induced accelerations, multipart (q part only)
+        let mut options = json!({
+            "model_id": "gaitdecomp-default-23dof",
+            "contact": {"model": "weld", "bodies": ["calcn_l"]},
+            "interval": {"from_s": 0.05, "to_s": 0.07},
+        });
+        if let Some(f) = &filter {
+            options["filter"] = f.clone();
+        }
+        let (s, b) = post_bytes(client().post(&iaa_url).multipart(trial_form(
+            &options,
+            &files,
+            Some(&act),
+            false,
+            false,
+            true,
+        )));
+        assert_eq!(s, 200, "{}", String::from_utf8_lossy(&b));
+        assert_eq!(
+            numbers(&json_of(&b)),
+            numbers(&cli_iaa),
+            "{filter:?}: induced accelerations (multipart) differ from the CLI"
+        );
+        // induced positions, JSON: the processing says what was done
+        let mut a: Vec<&str> = common.to_vec();
+        a.extend(["--from", "0.0", "--to", "0.143", "--side", "r"]);
+        a.extend(flags);
+        let cli_ip = cli_on_files("analyze", &q_files, &a);
+        let mut r = req.clone();
+        r["interval"] = json!({"from_s": 0.0, "to_s": 0.143});
+        r["side"] = json!("r");
+        let (s, _, body) = post_json(&ip_url, &r);
+        assert_eq!(s, 200, "{filter:?}: {body}");
+        assert_eq!(
+            numbers(&body),
+            numbers(&cli_ip),
+            "{filter:?}: induced positions (JSON) differ from the CLI"
+        );
+        let processing = body["processing"]["kinematics"].as_str().unwrap();
+        assert!(processing.contains(says), "{filter:?}: {processing}");
+        // each filter gives other numbers (the request's filter is not ignored)
+        let acc = cli_iaa["frames"][10]["udot_measured"].clone();
+        assert!(
+            !seen.contains(&acc),
+            "{filter:?}: the same u̇ as another filter"
+        );
+        seen.push(acc);
+    }
+}
+
+#[test]
+fn shared_gait2354_ik_motion_is_filtered_as_the_cli_filters() {
+    let Some(shared) = common::shared_dir() else {
+        return;
+    };
+    let t = shared.join("opensim/trials/gait2354_walk1");
+    let act = t.join("gait2354_CMC_Actuators.xml");
+    // inverse-kinematics output: q only, degrees, 60 Hz
+    let ik = t.join("subject01_walk1_ik.mot");
+    let files = TrialFiles {
+        dir: t.clone(),
+        model: shared.join("opensim/models/gait2354_subject01.osim"),
+        q: ik.clone(),
+        u: std::path::PathBuf::new(),
+        udot: std::path::PathBuf::new(),
+        forces: Some(t.join("subject01_walk1_Actuation_force.sto")),
+        grf_xml: t.join("subject01_walk1_grf.xml"),
+        grf_mot: t.join("subject01_walk1_grf.mot"),
+    };
+    let (req, _) = shared_trial_request(
+        &files.model,
+        Some(&act),
+        &ik,
+        &ik,
+        &ik,
+        files.forces.as_ref().unwrap(),
+        &files.grf_xml,
+    );
+    let mut req = q_only(req);
+    req["interval"] = json!({"from_s": 0.85, "to_s": 0.95});
+    let server = start(|_| {});
+    let url = format!("{}/v1/induced-accelerations", server.url());
+    let window = ["--actuators", p(&act), "--from", "0.85", "--to", "0.95"];
+    for (filter, flag) in [
+        (json!({"cutoff_Hz": 10}), vec!["--filter-hz", "10"]),
+        (json!({"enabled": false}), vec!["--no-filter"]),
+    ] {
+        let mut a = window.to_vec();
+        a.extend(flag);
+        let cli = cli_on_files("iaa", &files, &a);
+        let mut r = req.clone();
+        r["filter"] = filter.clone();
+        let (s, _, body) = post_json(&url, &r);
+        assert_eq!(s, 200, "{filter}: {body}");
+        assert_eq!(
+            numbers(&body),
+            numbers(&cli),
+            "{filter}: JSON route differs from the CLI on the IK motion"
+        );
+        let options = json!({"interval": {"from_s": 0.85, "to_s": 0.95}, "filter": filter});
+        let (s, b) = post_bytes(client().post(&url).multipart(trial_form(
+            &options,
+            &files,
+            Some(&act),
+            true,
+            false,
+            true,
+        )));
+        assert_eq!(s, 200, "{}", String::from_utf8_lossy(&b));
+        assert_eq!(
+            numbers(&json_of(&b)),
+            numbers(&cli),
+            "{filter}: multipart route differs from the CLI on the IK motion"
+        );
+    }
+    // 25 Hz is below the Nyquist frequency of 60 Hz sampling but above what the double pass allows
+    let mut r = req.clone();
+    r["filter"] = json!({"cutoff_Hz": 25});
+    let (s, _, p) = post_json(&url, &r);
+    assert_eq!(
+        (s, p["pointer"].as_str()),
+        (422, Some("/filter/cutoff_Hz")),
+        "{p}"
+    );
+    assert_eq!(p["type"], "urn:gaitdecomp:problem:bad-filter");
+    assert!(p["detail"].as_str().unwrap().contains("24.06 Hz"), "{p}");
 }

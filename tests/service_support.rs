@@ -216,6 +216,15 @@ pub struct TrialFiles {
 }
 
 impl TrialFiles {
+    /// The same without speeds and accelerations (empty paths): derived from q.
+    pub fn without_rates(&self) -> TrialFiles {
+        TrialFiles {
+            u: PathBuf::new(),
+            udot: PathBuf::new(),
+            ..self.clone()
+        }
+    }
+
     /// The same without actuator forces.
     pub fn without_forces(&self) -> TrialFiles {
         TrialFiles {

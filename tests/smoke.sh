@@ -35,11 +35,13 @@ s=$(req GET /v1/models/gaitdecomp-default-23dof)
 check "GET /v1/models/{id}" "s==200 and len(d['coordinates'])==23 and len(d['muscles'])==42" "$tmp/out.json" "$s"
 
 # The spec's examples are the README's request bodies
-for ex in standing_positions standing_accelerations inspect_pendulum; do
+for ex in standing_positions standing_positions_from_q standing_accelerations inspect_pendulum; do
   python3 -c "import json; d=json.load(open('$tmp/spec.json')); json.dump(d['components']['examples']['$ex']['value'], open('$tmp/$ex.json','w'))"
 done
 s=$(req POST /v1/induced-positions -H 'Content-Type: application/json' --data-binary @"$tmp/standing_positions.json")
 check "POST /v1/induced-positions (standing, built-in model)" "s==200 and d['computed_by']['model_id']=='gaitdecomp-default-23dof' and d['method']['n_frames']==3 and 'reconstruction_check' in d['joint_moment_decomposition']" "$tmp/out.json" "$s"
+s=$(req POST /v1/induced-positions -H 'Content-Type: application/json' --data-binary @"$tmp/standing_positions_from_q.json")
+check "POST /v1/induced-positions (coordinates only, filtered at 8 Hz)" "s==200 and 'cutoff 8 Hz' in d['processing']['kinematics']" "$tmp/out.json" "$s"
 s=$(req POST /v1/induced-accelerations -H 'Content-Type: application/json' --data-binary @"$tmp/standing_accelerations.json")
 check "POST /v1/induced-accelerations" "s==200 and d['variant']=='joint_moments' and d['frames'][0]['contact_active']=={'calcn_r': True, 'calcn_l': True}" "$tmp/out.json" "$s"
 # The lab's files as multipart (the built-in model's swing fixture)

@@ -11,15 +11,15 @@ use axum::extract::{FromRequest, Multipart};
 use axum::http::{HeaderMap, Request};
 use serde::Deserialize;
 
-use crate::commands::iaa::{IaaArgs, TrialInputs};
+use crate::commands::iaa::IaaArgs;
 use crate::io::external_loads::ExternalLoads;
 use crate::io::storage::Storage;
 use crate::service::error::{parse_json, ApiError};
 use crate::service::models::Registry;
 use crate::service::request::{
-    iaa_job, locate, parse_inline_at, positions_args, AngleUnitJson, ContactJson, EventsJson,
-    GroupsJson, IaaJob, IntegrationJson, IntervalJson, Limits, PositionsJob, PositionsOptions,
-    Prepared, SideJson,
+    iaa_job, locate, parse_inline_at, positions_args, trial_inputs, AngleUnitJson, ContactJson,
+    EventsJson, FilterJson, GroupsJson, IaaJob, IntegrationJson, IntervalJson, Limits,
+    PositionsJob, PositionsOptions, Prepared, SideJson,
 };
 use crate::Error;
 
@@ -43,6 +43,7 @@ pub struct MultipartOptions {
     pub model_id: Option<String>,
     pub angle_unit: Option<AngleUnitJson>,
     pub contact: Option<ContactJson>,
+    pub filter: Option<FilterJson>,
     pub interval: Option<IntervalJson>,
     pub side: Option<SideJson>,
     pub stride: Option<usize>,
@@ -60,6 +61,7 @@ pub struct IaaMultipartOptions {
     pub model_id: Option<String>,
     pub angle_unit: Option<AngleUnitJson>,
     pub contact: Option<ContactJson>,
+    pub filter: Option<FilterJson>,
     pub interval: Option<IntervalJson>,
     pub joint_moments: Option<bool>,
 }
@@ -69,6 +71,7 @@ struct Common<'a> {
     model_id: &'a Option<String>,
     angle_unit: Option<AngleUnitJson>,
     contact: &'a Option<ContactJson>,
+    filter: &'a Option<FilterJson>,
 }
 
 /// The parts as text, read on the async side (no parsing of their contents yet).
@@ -150,7 +153,8 @@ impl Parts {
         }
     }
 
-    /// The part both analyses share: model, kinematics, actuator forces, external loads, contact.
+    /// The part both analyses share: model, kinematics (u and u̇ from the parts, or derived
+    /// from q), actuator forces, external loads, contact.
     fn prepare(
         &self,
         o: Common,
@@ -203,13 +207,33 @@ impl Parts {
             }
         };
         let q = self.storage("kinematics", "generalized coordinates .sto/.mot")?;
-        let u = self.storage("speeds", "generalized speeds .sto")?;
-        let ud = self.storage("accelerations", "generalized accelerations .sto")?;
-        for (name, s) in [("kinematics", &q), ("speeds", &u), ("accelerations", &ud)] {
-            if s.n_rows() > limits.max_frames {
+        let rates = match (self.parts.get("speeds"), self.parts.get("accelerations")) {
+            (None, None) => None,
+            (Some(u), Some(ud)) => Some((
+                Storage::parse(u, "speeds").map_err(|e| lib(e.into()))?,
+                Storage::parse(ud, "accelerations").map_err(|e| lib(e.into()))?,
+            )),
+            (u, _) => {
+                let missing = if u.is_none() {
+                    "speeds"
+                } else {
+                    "accelerations"
+                };
+                return Err(bad(
+                    format!("part '{missing}' is missing: give both speeds and accelerations (the .sto files on the kinematics' grid), or neither (then they are derived from the kinematics part)"),
+                    Some(missing),
+                ));
+            }
+        };
+        let mut sizes = vec![("kinematics", q.n_rows())];
+        if let Some((u, ud)) = &rates {
+            sizes.extend([("speeds", u.n_rows()), ("accelerations", ud.n_rows())]);
+        }
+        for (name, rows) in sizes {
+            if rows > limits.max_frames {
                 return Err(ApiError::LimitExceeded {
                     what: "kinematics frames",
-                    value: s.n_rows(),
+                    value: rows,
                     limit: limits.max_frames,
                     at: crate::service::error::Location {
                         part: Some(name.into()),
@@ -236,7 +260,8 @@ impl Parts {
         };
         crate::service::request::apply_contact(o.contact, &mut iaa);
         let model_name = model.name.clone();
-        let inputs = TrialInputs::new(model, q, u, ud, external, &iaa).map_err(lib)?;
+        let inputs = trial_inputs(model, q, rates, external, &mut iaa, o.filter, "options#")
+            .map_err(in_options_part)?;
         Ok((
             Prepared {
                 model_id,
@@ -260,6 +285,7 @@ impl Parts {
             model_id: &options.model_id,
             angle_unit: options.angle_unit,
             contact: &options.contact,
+            filter: &options.filter,
         };
         let (prepared, iaa) = self.prepare(common, registry, limits)?;
         let po = PositionsOptions {
@@ -288,6 +314,7 @@ impl Parts {
             model_id: &options.model_id,
             angle_unit: options.angle_unit,
             contact: &options.contact,
+            filter: &options.filter,
         };
         let (prepared, _) = self.prepare(common, registry, limits)?;
         let job = iaa_job(

@@ -45,15 +45,27 @@ impl AngleUnitJson {
     }
 }
 
-/// Kinematics on one time grid, one series per coordinate (by the model's names).
+/// Kinematics on one time grid, one series per coordinate (by the model's names). Speeds and
+/// accelerations both, or neither: then they are derived from the coordinates (see [`FilterJson`]).
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct KinematicsJson {
     pub time_s: Vec<f64>,
     pub angle_unit: AngleUnitJson,
     pub coordinates: BTreeMap<String, Vec<f64>>,
-    pub speeds: BTreeMap<String, Vec<f64>>,
-    pub accelerations: BTreeMap<String, Vec<f64>>,
+    pub speeds: Option<BTreeMap<String, Vec<f64>>>,
+    pub accelerations: Option<BTreeMap<String, Vec<f64>>>,
+}
+
+/// The low-pass filter on q when speeds and accelerations are derived from it (the CLI's
+/// `--filter-hz` / `--no-filter`): a zero-lag Butterworth at `cutoff_Hz` (default 6 Hz), or
+/// none with `enabled: false`.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FilterJson {
+    pub enabled: Option<bool>,
+    #[serde(rename = "cutoff_Hz")]
+    pub cutoff_hz: Option<f64>,
 }
 
 /// Actuator forces by actuator name (N; N·m for torque and coordinate actuators).
@@ -209,6 +221,7 @@ pub struct PositionsRequest {
     pub events: Option<EventsJson>,
     pub induced_velocities: Option<bool>,
     pub residual_threshold_deg: Option<f64>,
+    pub filter: Option<FilterJson>,
 }
 
 /// `POST /v1/induced-accelerations` (JSON).
@@ -222,6 +235,7 @@ pub struct IaaRequest {
     pub contact: Option<ContactJson>,
     pub interval: Option<IntervalJson>,
     pub joint_moments: Option<bool>,
+    pub filter: Option<FilterJson>,
 }
 
 /// `POST /v1/models/inspect`.
@@ -334,6 +348,7 @@ fn option_pointer(loc: &str, prefix: &str) -> String {
         "--force-threshold" => "/contact/force_threshold_N",
         "--side" => "/side",
         "--stride" => "/stride",
+        "--filter-hz" => "/filter/cutoff_Hz",
         other => return other.to_string(),
     };
     format!("{prefix}{p}")
@@ -414,24 +429,20 @@ pub fn parse_inline_at(
     Ok(m)
 }
 
-/// Builds the kinematics storages (q, u, u̇) from JSON, refusing names that are not coordinates.
+/// Builds the kinematics storages from JSON, refusing names that are not coordinates: q, and
+/// u, u̇ when both are given (neither: they are derived from q).
 fn kinematics_storages(
     k: &KinematicsJson,
     model: &Model,
     limits: &Limits,
-) -> Result<[Storage; 3], ApiError> {
+) -> Result<(Storage, Option<(Storage, Storage)>), ApiError> {
     limit(
         "kinematics frames",
         k.time_s.len(),
         limits.max_frames,
         "/kinematics/time_s",
     )?;
-    let mut out = Vec::new();
-    for (field, map) in [
-        ("coordinates", &k.coordinates),
-        ("speeds", &k.speeds),
-        ("accelerations", &k.accelerations),
-    ] {
+    let storage = |field: &str, map: &BTreeMap<String, Vec<f64>>| -> Result<Storage, ApiError> {
         let at = format!("/kinematics/{field}");
         limit("series", map.len(), limits.max_coordinates, &at)?;
         for name in map.keys() {
@@ -460,12 +471,79 @@ fn kinematics_storages(
         )
         .map_err(|e| lib(e.into(), ""))?;
         s.in_degrees = Some(k.angle_unit == AngleUnitJson::Deg);
-        out.push(s);
+        Ok(s)
+    };
+    let q = storage("coordinates", &k.coordinates)?;
+    let rates = match (&k.speeds, &k.accelerations) {
+        (Some(u), Some(a)) => Some((storage("speeds", u)?, storage("accelerations", a)?)),
+        (None, None) => None,
+        (Some(_), None) | (None, Some(_)) => {
+            let missing = if k.speeds.is_none() {
+                "speeds"
+            } else {
+                "accelerations"
+            };
+            return Err(ApiError::invalid(
+                "missing-input",
+                format!("kinematics.{missing} is missing: give both speeds and accelerations, or neither (then they are derived from the coordinates)"),
+                format!("/kinematics/{missing}"),
+            ));
+        }
+    };
+    Ok((q, rates))
+}
+
+/// The cutoff (Hz) of the low-pass on q the request asks for (`None`: no filtering). The
+/// cutoff itself is checked where the CLI's `--filter-hz` is, by the filter against the
+/// kinematics' sampling rate (positive, and below it: its error is located at
+/// `{prefix}/filter/cutoff_Hz`).
+pub fn filter_cutoff(f: &Option<FilterJson>, prefix: &str) -> Result<Option<f64>, ApiError> {
+    let default = IaaArgs::default().filter_hz;
+    match f {
+        None => Ok(default),
+        Some(FilterJson {
+            enabled: Some(false),
+            cutoff_hz: None,
+        }) => Ok(None),
+        Some(FilterJson {
+            enabled: Some(false),
+            cutoff_hz: Some(_),
+        }) => Err(ApiError::invalid(
+            "bad-option",
+            "filter: cutoff_Hz is given with enabled false",
+            format!("{prefix}/filter"),
+        )
+        .with_hint("drop cutoff_Hz to derive the rates from unfiltered q, or drop enabled: false")),
+        Some(FilterJson { cutoff_hz, .. }) => Ok(cutoff_hz.or(default)),
     }
-    let [q, u, a]: [Storage; 3] = out.try_into().map_err(|_| ApiError::Internal {
-        detail: "kinematics".into(),
-    })?;
-    Ok([q, u, a])
+}
+
+/// The inputs mapped onto the model: q, u and u̇ as given, or (`rates` None) u and u̇ derived
+/// from q low-pass filtered as `filter` asks (the CLI's path for inverse-kinematics output).
+/// `options_at`: where the options are (`""` in a JSON body, `"options#"` in a multipart part).
+pub fn trial_inputs(
+    model: Model,
+    q: Storage,
+    rates: Option<(Storage, Storage)>,
+    external: ExternalLoads,
+    args: &mut IaaArgs,
+    filter: &Option<FilterJson>,
+    options_at: &str,
+) -> Result<TrialInputs, ApiError> {
+    if rates.is_some() && filter.is_some() {
+        return Err(ApiError::invalid(
+            "bad-option",
+            "filter applies only when speeds and accelerations are derived from the coordinates, and these kinematics give them",
+            format!("{options_at}/filter"),
+        )
+        .with_hint("drop filter, or send the coordinates only"));
+    }
+    args.filter_hz = filter_cutoff(filter, options_at)?;
+    match rates {
+        Some((u, ud)) => TrialInputs::new(model, q, u, ud, external, args),
+        None => TrialInputs::from_positions(model, q, external, args),
+    }
+    .map_err(|e| lib(e, options_at))
 }
 
 fn forces_storage(f: &ActuatorForcesJson, limits: &Limits) -> Result<Storage, ApiError> {
@@ -637,18 +715,20 @@ pub fn apply_contact(c: &Option<ContactJson>, args: &mut IaaArgs) {
     }
 }
 
-/// The common part of both analyses: model, kinematics, forces, loads, contact.
+/// The common part of both analyses: model, kinematics (and their filter), forces, loads, contact.
+#[allow(clippy::too_many_arguments)]
 fn prepare(
     model: &ModelRef,
     kin: &KinematicsJson,
     forces: &Option<ActuatorForcesJson>,
     loads: &ExternalLoadsJson,
     contact: &Option<ContactJson>,
+    filter: &Option<FilterJson>,
     registry: &Registry,
     limits: &Limits,
 ) -> Result<(Prepared, IaaArgs), ApiError> {
     let (model_id, model) = resolve_model(model, registry, limits)?;
-    let [q, u, ud] = kinematics_storages(kin, &model, limits)?;
+    let (q, rates) = kinematics_storages(kin, &model, limits)?;
     let forces = forces
         .as_ref()
         .map(|f| forces_storage(f, limits))
@@ -660,7 +740,7 @@ fn prepare(
     };
     apply_contact(contact, &mut args);
     let model_name = model.name.clone();
-    let inputs = TrialInputs::new(model, q, u, ud, external, &args).map_err(|e| lib(e, ""))?;
+    let inputs = trial_inputs(model, q, rates, external, &mut args, filter, "")?;
     Ok((
         Prepared {
             model_id,
@@ -797,6 +877,7 @@ impl PositionsRequest {
             &self.actuator_forces,
             &self.external_loads,
             &options.contact,
+            &self.filter,
             registry,
             limits,
         )?;
@@ -850,6 +931,7 @@ impl IaaRequest {
             &self.actuator_forces,
             &self.external_loads,
             &self.contact,
+            &self.filter,
             registry,
             limits,
         )?;

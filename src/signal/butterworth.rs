@@ -7,6 +7,12 @@
 #[derive(Debug, Clone, PartialEq)]
 pub struct FilterError(pub String);
 
+/// A frequency for a message: at most 6 decimals, no trailing zeros.
+fn hz(f: f64) -> String {
+    let s = format!("{f:.6}");
+    s.trim_end_matches('0').trim_end_matches('.').to_string()
+}
+
 /// Filters `x` sampled at `fs` Hz with cutoff `fc` Hz.
 pub fn lowpass_zero_lag(x: &[f64], fs: f64, fc: f64) -> Result<Vec<f64>, FilterError> {
     if fs.is_nan() || fs <= 0.0 || !fs.is_finite() {
@@ -15,7 +21,12 @@ pub fn lowpass_zero_lag(x: &[f64], fs: f64, fc: f64) -> Result<Vec<f64>, FilterE
         )));
     }
     if fc.is_nan() || fc <= 0.0 || fc >= 0.5 * fs * 0.802 {
-        return Err(FilterError(format!("cutoff {fc} Hz must be positive and below the Nyquist frequency {} Hz (with the double-pass correction)", 0.5 * fs * 0.802)));
+        return Err(FilterError(format!(
+            "cutoff {fc} Hz must be positive and below {} Hz: 0.802 × the Nyquist frequency {} Hz of the {} Hz sampling (each pass filters at cutoff / 0.802, which must stay below Nyquist)",
+            hz(0.5 * fs * 0.802),
+            hz(0.5 * fs),
+            hz(fs)
+        )));
     }
     let n = x.len();
     if n < 4 {
@@ -107,5 +118,21 @@ mod tests {
     #[test]
     fn refuses_a_cutoff_above_nyquist() {
         assert!(lowpass_zero_lag(&[0.0; 10], 60.0, 40.0).is_err());
+    }
+
+    #[test]
+    fn the_bound_is_0_802_of_nyquist_and_the_error_says_so() {
+        let x = [0.0; 10];
+        assert!(lowpass_zero_lag(&x, 60.0, 24.05).is_ok());
+        let e = lowpass_zero_lag(&x, 60.0, 24.07).unwrap_err().0;
+        assert!(
+            e.contains("below 24.06 Hz")
+                && e.contains("Nyquist frequency 30 Hz")
+                && e.contains("60 Hz sampling"),
+            "{e}"
+        );
+        for bad in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+            assert!(lowpass_zero_lag(&x, 60.0, bad).is_err(), "{bad}");
+        }
     }
 }
