@@ -68,6 +68,62 @@ fn mp(f: impl FnOnce(&mut Vec<(&'static str, String)>)) -> Body {
     Body::Multipart(p)
 }
 
+/// The multipart files of an induced acceleration analysis (options without the
+/// positions-only `side`).
+fn iaa_mp(f: impl FnOnce(&mut Vec<(&'static str, String)>)) -> Body {
+    let mut p = files();
+    set_part(
+        &mut p,
+        "options",
+        json!({"model_id": "gaitdecomp-default-23dof"}).to_string(),
+    );
+    f(&mut p);
+    Body::Multipart(p)
+}
+
+/// Coordinates only (speeds and accelerations derived from them): 8 frames at 100 Hz.
+fn q_only_base() -> Value {
+    let mut v = standing_request(8, Some(20.0));
+    let k = v["kinematics"].as_object_mut().unwrap();
+    k.remove("speeds");
+    k.remove("accelerations");
+    v
+}
+
+fn q_only(f: impl FnOnce(&mut Value)) -> Body {
+    let mut v = q_only_base();
+    f(&mut v);
+    Body::Json(v)
+}
+
+/// The same as IAA JSON (no positions-only field).
+fn q_only_iaa(f: impl FnOnce(&mut Value)) -> Body {
+    q_only(|v| {
+        v.as_object_mut().unwrap().remove("side");
+        f(v)
+    })
+}
+
+/// The coordinates-only trial as multipart files (kinematics part only).
+fn q_only_mp(f: impl FnOnce(&mut Vec<(&'static str, String)>)) -> Body {
+    let dir = scratch("errors-q-only");
+    let t = write_trial_files(&standing_request(8, Some(20.0)), &dir);
+    let read = |p: &std::path::Path| std::fs::read_to_string(p).unwrap();
+    let mut parts = vec![
+        (
+            "options",
+            json!({"model_id": "gaitdecomp-default-23dof"}).to_string(),
+        ),
+        ("kinematics", read(&t.q)),
+        ("forces", read(t.forces.as_ref().unwrap())),
+        ("external_loads", read(&t.grf_xml)),
+        ("grf", read(&t.grf_mot)),
+    ];
+    let _ = std::fs::remove_dir_all(dir);
+    f(&mut parts);
+    Body::Multipart(parts)
+}
+
 fn set_part(p: &mut [(&'static str, String)], name: &str, text: String) {
     for x in p.iter_mut() {
         if x.0 == name {
@@ -150,7 +206,56 @@ fn cases() -> Vec<Case> {
         c("IAA with events", IAA, with(|v| { v.as_object_mut().unwrap().remove("side"); v["interval"] = json!({"start_event": "toe-off", "end_event": "heel-strike"}); }), 422, "bad-interval", Some("/interval")),
         c("IAA with a positions-only field", IAA, with(|_| {}), 422, "invalid-field", None),
         c("IAA times outside", IAA, with(|v| { v.as_object_mut().unwrap().remove("side"); v["interval"] = json!({"times_s": [9.0]}); }), 422, "time-out-of-range", None),
-        c("IAA as multipart", IAA, mp(|_| {}), 415, "unsupported-media-type", None),
+        c("IAA as text", IAA, Body::Raw("text/plain", b"q.sto".to_vec()), 415, "unsupported-media-type", None),
+        c("IAA multipart: not multipart at all", IAA, Body::Raw("multipart/form-data; boundary=XYZ", b"garbage without boundary".to_vec()), 400, "invalid-multipart", None),
+        c("IAA multipart: unknown part", IAA, iaa_mp(|p| p.push(("photo", "jpg".into()))), 400, "invalid-multipart", Some("photo")),
+        c("IAA multipart: part given twice", IAA, iaa_mp(|p| { let g = p.iter().find(|x| x.0 == "grf").unwrap().1.clone(); p.push(("grf", g)); }), 400, "invalid-multipart", Some("grf")),
+        c("IAA multipart: missing kinematics", IAA, iaa_mp(|p| p.retain(|x| x.0 != "kinematics")), 400, "invalid-multipart", Some("kinematics")),
+        c("IAA multipart: missing speeds", IAA, iaa_mp(|p| p.retain(|x| x.0 != "speeds")), 400, "invalid-multipart", Some("speeds")),
+        c("IAA multipart: missing accelerations", IAA, iaa_mp(|p| p.retain(|x| x.0 != "accelerations")), 400, "invalid-multipart", Some("accelerations")),
+        c("IAA multipart: missing forces", IAA, iaa_mp(|p| p.retain(|x| x.0 != "forces")), 400, "invalid-multipart", Some("forces")),
+        c("IAA multipart: missing grf", IAA, iaa_mp(|p| p.retain(|x| x.0 != "grf")), 400, "invalid-multipart", Some("grf")),
+        c("IAA multipart: missing model", IAA, iaa_mp(|p| set_part(p, "options", "{}".into())), 400, "invalid-multipart", Some("model")),
+        c("IAA multipart: model part and model_id", IAA, iaa_mp(|p| p.push(("model", gaitdecomp::service::models::DEFAULT_MODEL_OSIM.into()))), 400, "invalid-multipart", Some("model")),
+        c("IAA multipart: options not JSON", IAA, iaa_mp(|p| set_part(p, "options", "{joint_moments: true".into())), 400, "invalid-multipart", Some("options")),
+        c("IAA multipart: unknown option", IAA, iaa_mp(|p| set_part(p, "options", json!({"model_id": "gaitdecomp-default-23dof", "speed": 3}).to_string())), 422, "invalid-field", Some("options")),
+        c("IAA multipart: positions-only option", IAA, mp(|_| {}), 422, "invalid-field", Some("options")),
+        c("IAA multipart: option of the wrong type", IAA, iaa_mp(|p| set_part(p, "options", json!({"model_id": "gaitdecomp-default-23dof", "joint_moments": "yes"}).to_string())), 422, "invalid-field", Some("/joint_moments")),
+        c("IAA multipart: events", IAA, iaa_mp(|p| set_part(p, "options", json!({"model_id": "gaitdecomp-default-23dof", "interval": {"start_event": "toe-off", "end_event": "heel-strike"}}).to_string())), 422, "bad-interval", Some("/interval")),
+        c("IAA multipart: interval outside the data", IAA, iaa_mp(|p| set_part(p, "options", json!({"model_id": "gaitdecomp-default-23dof", "interval": {"from_s": 3.0, "to_s": 4.0}}).to_string())), 422, "time-out-of-range", Some("options")),
+        c("IAA multipart: unknown contact body", IAA, iaa_mp(|p| set_part(p, "options", json!({"model_id": "gaitdecomp-default-23dof", "contact": {"bodies": ["toes_r"]}}).to_string())), 422, "unknown-contact-body", Some("/contact/bodies")),
+        c("IAA multipart: bad ExternalLoads XML", IAA, iaa_mp(|p| set_part(p, "external_loads", "<OpenSimDocument><ExternalLoads>".into())), 422, "external-loads-file", Some("external_loads")),
+        c("IAA multipart: GRF columns do not match", IAA, iaa_mp(|p| { let g = p.iter().find(|x| x.0 == "grf").unwrap().1.replace("f0_vx", "fx_vx"); set_part(p, "grf", g); }), 422, "external-loads-file", None),
+        c("IAA multipart: broken .sto", IAA, iaa_mp(|p| set_part(p, "kinematics", "q\nversion=1\nendheader\ntime\tpelvis_tilt\n0\tabc\n".into())), 422, "storage-file", Some("kinematics")),
+        c("IAA multipart: forces part is XML", IAA, iaa_mp(|p| set_part(p, "forces", "<OpenSimDocument/>".into())), 422, "storage-file", Some("forces")),
+        c("IAA multipart: an actuator renamed in forces", IAA, iaa_mp(|p| { let f = p.iter().find(|x| x.0 == "forces").unwrap().1.replace("vasti_r", "bicep_r"); set_part(p, "forces", f); }), 422, "missing-actuator", Some("forces")),
+        c("IAA multipart: bad actuator file", IAA, iaa_mp(|p| p.push(("actuators", "<OpenSimDocument><ForceSet><objects><CoordinateActuator name=\"r\"><coordinate>nope</coordinate></CoordinateActuator></objects></ForceSet></OpenSimDocument>".into()))), 422, "model-missing-reference", Some("actuators")),
+        c("IAA multipart: inline model not XML", IAA, iaa_mp(|p| { set_part(p, "options", "{}".into()); p.push(("model", "this is not xml".into())); }), 422, "model-xml", Some("model")),
+        c("IAA multipart: unknown model id", IAA, iaa_mp(|p| set_part(p, "options", json!({"model_id": "nope"}).to_string())), 404, "unknown-model", None),
+        c("IAA multipart: filter with speeds given", IAA, iaa_mp(|p| set_part(p, "options", json!({"model_id": "gaitdecomp-default-23dof", "filter": {"cutoff_Hz": 8}}).to_string())), 422, "bad-option", Some("/filter")),
+        c("IAA multipart: filter cutoff above Nyquist", IAA, q_only_mp(|p| set_part(p, "options", json!({"model_id": "gaitdecomp-default-23dof", "filter": {"cutoff_Hz": 60}}).to_string())), 422, "bad-filter", Some("/filter/cutoff_Hz")),
+        c("IAA multipart: filter cutoff zero", IAA, q_only_mp(|p| set_part(p, "options", json!({"model_id": "gaitdecomp-default-23dof", "filter": {"cutoff_Hz": 0}}).to_string())), 422, "bad-filter", Some("/filter/cutoff_Hz")),
+        c("IAA multipart: speeds without accelerations", IAA, q_only_mp(|p| { let q = p[1].1.clone(); p.push(("speeds", q)); }), 400, "invalid-multipart", Some("accelerations")),
+        c("IAA filter cutoff above Nyquist", IAA, q_only_iaa(|v| v["filter"] = json!({"cutoff_Hz": 80})), 422, "bad-filter", Some("/filter/cutoff_Hz")),
+        c("IAA filter cutoff negative", IAA, q_only_iaa(|v| v["filter"] = json!({"cutoff_Hz": -6})), 422, "bad-filter", Some("/filter/cutoff_Hz")),
+        c("IAA filter with speeds given", IAA, with(|v| { v.as_object_mut().unwrap().remove("side"); v["filter"] = json!({"enabled": false}); }), 422, "bad-option", Some("/filter")),
+        c("filter cutoff zero", IP, q_only(|v| v["filter"] = json!({"cutoff_Hz": 0})), 422, "bad-filter", Some("/filter/cutoff_Hz")),
+        c("filter cutoff negative", IP, q_only(|v| v["filter"] = json!({"cutoff_Hz": -1.5})), 422, "bad-filter", Some("/filter/cutoff_Hz")),
+        c("filter cutoff at Nyquist", IP, q_only(|v| v["filter"] = json!({"cutoff_Hz": 50})), 422, "bad-filter", Some("/filter/cutoff_Hz")),
+        c("filter cutoff below Nyquist but above the double-pass bound", IP, q_only(|v| v["filter"] = json!({"cutoff_Hz": 45})), 422, "bad-filter", Some("/filter/cutoff_Hz")),
+        c("filter cutoff huge", IP, q_only(|v| v["filter"] = json!({"cutoff_Hz": 1e300})), 422, "bad-filter", Some("/filter/cutoff_Hz")),
+        c("filter cutoff infinite", IP, Body::Raw("application/json", br#"{"model": {"id": "gaitdecomp-default-23dof"}, "filter": {"cutoff_Hz": 1e999}}"#.to_vec()), 400, "invalid-json", None),
+        c("filter cutoff a string", IP, q_only(|v| v["filter"] = json!({"cutoff_Hz": "6 Hz"})), 422, "invalid-field", Some("/filter/cutoff_Hz")),
+        c("filter unknown field", IP, q_only(|v| v["filter"] = json!({"order": 4})), 422, "invalid-field", Some("/filter")),
+        c("filter disabled with a cutoff", IP, q_only(|v| v["filter"] = json!({"enabled": false, "cutoff_Hz": 6})), 422, "bad-option", Some("/filter")),
+        c("filter with speeds given", IP, with(|v| v["filter"] = json!({"cutoff_Hz": 6})), 422, "bad-option", Some("/filter")),
+        c("speeds without accelerations", IP, with(|v| { v["kinematics"].as_object_mut().unwrap().remove("accelerations"); }), 422, "missing-input", Some("/kinematics/accelerations")),
+        c("accelerations without speeds", IP, with(|v| { v["kinematics"].as_object_mut().unwrap().remove("speeds"); }), 422, "missing-input", Some("/kinematics/speeds")),
+        c("coordinates only, too few frames", IP, with(|v| { let k = v["kinematics"].as_object_mut().unwrap(); k.remove("speeds"); k.remove("accelerations"); }), 422, "too-few-frames", None),
+        c("coordinates only, irregular sampling", IP, q_only(|v| v["kinematics"]["time_s"] = json!([0.0, 0.01, 0.02, 0.03, 0.05, 0.06, 0.07, 0.08])), 422, "irregular-sampling", None),
+        c("multipart: filter cutoff above Nyquist", IP, q_only_mp(|p| set_part(p, "options", json!({"model_id": "gaitdecomp-default-23dof", "filter": {"cutoff_Hz": 55.5}}).to_string())), 422, "bad-filter", Some("/filter/cutoff_Hz")),
+        c("multipart: filter disabled with a cutoff", IP, q_only_mp(|p| set_part(p, "options", json!({"model_id": "gaitdecomp-default-23dof", "filter": {"enabled": false, "cutoff_Hz": 3}}).to_string())), 422, "bad-option", Some("/filter")),
+        c("multipart: accelerations without speeds", IP, q_only_mp(|p| { let q = p[1].1.clone(); p.push(("accelerations", q)); }), 400, "invalid-multipart", Some("speeds")),
         c("inspect: not XML", INSPECT, Body::Json(json!({"osim": "<<<"})), 422, "model-xml", Some("/osim")),
         c("inspect: unsupported", INSPECT, Body::Json(json!({"osim": UNSUPPORTED})), 422, "model-unsupported", Some("/osim")),
         c("inspect: osim missing", INSPECT, Body::Json(json!({})), 422, "invalid-field", None),
@@ -165,6 +270,7 @@ fn cases() -> Vec<Case> {
         c("multipart: bad ExternalLoads XML", IP, mp(|p| set_part(p, "external_loads", "<OpenSimDocument><ExternalLoads>".into())), 422, "external-loads-file", Some("external_loads")),
         c("multipart: GRF columns do not match", IP, mp(|p| { let g = p.iter().find(|x| x.0 == "grf").unwrap().1.replace("f0_vx", "fx_vx"); set_part(p, "grf", g); }), 422, "external-loads-file", None),
         c("multipart: broken .sto", IP, mp(|p| set_part(p, "kinematics", "q\nversion=1\nendheader\ntime\tpelvis_tilt\n0\tabc\n".into())), 422, "storage-file", Some("kinematics")),
+        c("multipart: interval outside the data", IP, mp(|p| set_part(p, "options", json!({"model_id": "gaitdecomp-default-23dof", "side": "r", "interval": {"from_s": 3.0, "to_s": 4.0}}).to_string())), 422, "time-out-of-range", Some("options")),
         c("multipart: unknown model id", IP, mp(|p| set_part(p, "options", json!({"model_id": "nope"}).to_string())), 404, "unknown-model", None),
         Case { name: "unknown route", method: "GET", path: "/v1/nothing", body: Body::Raw("", vec![]), status: 404, kind: "not-found", at: None },
         Case { name: "wrong method", method: "GET", path: IP, body: Body::Raw("", vec![]), status: 405, kind: "method-not-allowed", at: None },

@@ -42,13 +42,13 @@ fn cli_on_files(command: &str, files: &TrialFiles, extra: &[&str]) -> Value {
         p(&files.model),
         "--kinematics",
         p(&files.q),
-        "--speeds",
-        p(&files.u),
-        "--accelerations",
-        p(&files.udot),
         "--external-loads",
         p(&files.grf_xml),
     ];
+    // an empty path: speeds and accelerations derived from q (the CLI's path for IK output)
+    if !files.u.as_os_str().is_empty() {
+        a.extend(["--speeds", p(&files.u), "--accelerations", p(&files.udot)]);
+    }
     if let Some(f) = &files.forces {
         a.extend(["--forces", p(f)]);
     }
@@ -161,6 +161,14 @@ fn spec_examples_are_real_requests() {
     assert_eq!(s, 200, "{b}");
     assert!(b["joint_moment_decomposition"]["induced_velocities"].is_object());
     assert_eq!(b["events"]["side"], "r");
+    let (s, _, b) = post_json(
+        &format!("{}/v1/induced-positions", server.url()),
+        &example("standing_positions_from_q"),
+    );
+    assert_eq!(s, 200, "{b}");
+    let processing = b["processing"]["kinematics"].as_str().unwrap();
+    assert!(processing.contains("cutoff 8 Hz"), "{processing}");
+    assert_eq!(b["method"]["n_frames"], 6);
     let (s, _, b) = post_json(
         &format!("{}/v1/induced-accelerations", server.url()),
         &example("standing_accelerations"),
@@ -424,4 +432,439 @@ fn shared_gait2354_trial_json_and_multipart_equal_the_cli() {
             .starts_with("/kinematics/coordinates"),
         "{p}"
     );
+}
+
+/// The built-in model's fixture trial (`fixtures/trials/default_swing`) as files.
+fn default_swing_files() -> (TrialFiles, std::path::PathBuf) {
+    let d = std::path::PathBuf::from(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/fixtures/trials/default_swing"
+    ));
+    let files = TrialFiles {
+        dir: d.clone(),
+        model: std::path::PathBuf::from(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/fixtures/models/gaitdecomp_default_23dof.osim"
+        )),
+        q: d.join("swing_Kinematics_q.sto"),
+        u: d.join("swing_Kinematics_u.sto"),
+        udot: d.join("swing_Kinematics_dudt.sto"),
+        forces: Some(d.join("swing_Actuation_force.sto")),
+        grf_xml: d.join("swing_grf.xml"),
+        grf_mot: d.join("swing_grf.mot"),
+    };
+    let act = d.join("swing_reserve_actuators.xml");
+    (files, act)
+}
+
+/// The JSON request of the fixture trial, converted from its files (degrees, as they are
+/// written), on the registered built-in model plus the fixture's reserve actuators.
+fn default_swing_request(files: &TrialFiles, act: &std::path::Path) -> Value {
+    let (mut req, _) = shared_trial_request(
+        &files.model,
+        Some(act),
+        &files.q,
+        &files.u,
+        &files.udot,
+        files.forces.as_ref().unwrap(),
+        &files.grf_xml,
+    );
+    req["model"] = json!({
+        "id": "gaitdecomp-default-23dof",
+        "actuators_xml": std::fs::read_to_string(act).unwrap(),
+    });
+    req
+}
+
+/// The multipart form of trial files: `options` (JSON), the model as a registered id (in the
+/// options) or as part `model`, and every file part; `rates`: with the speeds and accelerations
+/// parts; `forces`: with the actuator forces part.
+fn trial_form(
+    options: &Value,
+    files: &TrialFiles,
+    act: Option<&std::path::Path>,
+    inline_model: bool,
+    rates: bool,
+    forces: bool,
+) -> Form {
+    let read = |p: &std::path::Path| std::fs::read_to_string(p).unwrap();
+    let mut form = Form::new().part(
+        "options",
+        Part::text(options.to_string())
+            .mime_str("application/json")
+            .unwrap(),
+    );
+    if inline_model {
+        form = form.part(
+            "model",
+            Part::text(read(&files.model)).file_name("model.osim"),
+        );
+    }
+    if let Some(a) = act {
+        form = form.part("actuators", Part::text(read(a)).file_name("actuators.xml"));
+    }
+    form = form.part("kinematics", Part::text(read(&files.q)).file_name("q.sto"));
+    if rates {
+        form = form
+            .part("speeds", Part::text(read(&files.u)).file_name("u.sto"))
+            .part(
+                "accelerations",
+                Part::text(read(&files.udot)).file_name("dudt.sto"),
+            );
+    }
+    if forces {
+        form = form.part(
+            "forces",
+            Part::text(read(files.forces.as_ref().unwrap())).file_name("forces.sto"),
+        );
+    }
+    form.part(
+        "external_loads",
+        Part::text(read(&files.grf_xml)).file_name("grf.xml"),
+    )
+    .part("grf", Part::text(read(&files.grf_mot)).file_name("grf.mot"))
+}
+
+/// POSTs and returns (status, the body's bytes).
+fn post_bytes(r: reqwest::blocking::RequestBuilder) -> (u16, Vec<u8>) {
+    let r = r.send().expect("request");
+    let status = r.status().as_u16();
+    (status, r.bytes().unwrap().to_vec())
+}
+
+fn json_of(b: &[u8]) -> Value {
+    serde_json::from_slice(b).unwrap_or_else(|e| panic!("{e}: {}", String::from_utf8_lossy(b)))
+}
+
+#[test]
+fn default_swing_induced_accelerations_multipart_equals_json_and_the_cli_bit_for_bit() {
+    let (files, act) = default_swing_files();
+    let server = start(|_| {});
+    let url = format!("{}/v1/induced-accelerations", server.url());
+    let window = ["--from", "0.02", "--to", "0.08"];
+    let contact = ["--contact", "weld", "--contact-bodies", "calcn_l"];
+    let mut flags = vec!["--actuators", p(&act)];
+    flags.extend(contact);
+    flags.extend(window);
+    let cli = cli_on_files("iaa", &files, &flags);
+
+    let mut req = default_swing_request(&files, &act);
+    req["contact"] = json!({"model": "weld", "bodies": ["calcn_l"]});
+    req["interval"] = json!({"from_s": 0.02, "to_s": 0.08});
+    let (s, json_body) = post_bytes(
+        client()
+            .post(&url)
+            .header("content-type", "application/json")
+            .body(req.to_string()),
+    );
+    assert_eq!(s, 200, "{}", String::from_utf8_lossy(&json_body));
+    let json_doc = json_of(&json_body);
+    assert_eq!(json_doc["frames"].as_array().unwrap().len(), 61);
+    assert_eq!(
+        numbers(&json_doc),
+        numbers(&cli),
+        "JSON route differs from the CLI"
+    );
+
+    let options = json!({
+        "model_id": "gaitdecomp-default-23dof",
+        "contact": {"model": "weld", "bodies": ["calcn_l"]},
+        "interval": {"from_s": 0.02, "to_s": 0.08},
+    });
+    let (s, mp_body) = post_bytes(client().post(&url).multipart(trial_form(
+        &options,
+        &files,
+        Some(&act),
+        false,
+        true,
+        true,
+    )));
+    assert_eq!(s, 200, "{}", String::from_utf8_lossy(&mp_body));
+    let mp_doc = json_of(&mp_body);
+    assert_eq!(
+        numbers(&mp_doc),
+        numbers(&cli),
+        "multipart route differs from the CLI"
+    );
+    assert_eq!(
+        numbers(&mp_doc),
+        numbers(&json_doc),
+        "multipart route differs from the JSON route"
+    );
+    assert!(
+        mp_body == json_body,
+        "the multipart and JSON answers are not the same bytes"
+    );
+
+    // inline model, joint-moment mode without the forces part: the CLI's --joint-moments
+    let mut flags = vec!["--actuators", p(&act), "--joint-moments"];
+    flags.extend(contact);
+    flags.extend(window);
+    let cli_jm = cli_on_files("iaa", &files.without_forces(), &flags);
+    let mut options = options.clone();
+    options.as_object_mut().unwrap().remove("model_id");
+    options["joint_moments"] = json!(true);
+    let (s, body) = post_bytes(client().post(&url).multipart(trial_form(
+        &options,
+        &files,
+        Some(&act),
+        true,
+        true,
+        false,
+    )));
+    assert_eq!(s, 200, "{}", String::from_utf8_lossy(&body));
+    let doc = json_of(&body);
+    assert_eq!(doc["variant"], "joint_moments");
+    assert_eq!(doc["computed_by"]["model_id"], "inline");
+    assert_eq!(numbers(&doc), numbers(&cli_jm));
+}
+
+#[test]
+fn shared_gait2354_induced_accelerations_json_and_multipart_equal_the_cli() {
+    let Some(shared) = common::shared_dir() else {
+        return;
+    };
+    let t = shared.join("opensim/trials/gait2354_walk1");
+    let act = t.join("gait2354_CMC_Actuators.xml");
+    let files = TrialFiles {
+        dir: t.clone(),
+        model: shared.join("opensim/models/gait2354_subject01.osim"),
+        q: t.join("subject01_walk1_Kinematics_q.sto"),
+        u: t.join("subject01_walk1_Kinematics_u.sto"),
+        udot: t.join("subject01_walk1_Kinematics_dudt.sto"),
+        forces: Some(t.join("subject01_walk1_Actuation_force.sto")),
+        grf_xml: t.join("subject01_walk1_grf.xml"),
+        grf_mot: t.join("subject01_walk1_grf.mot"),
+    };
+    let cli = cli_on_files(
+        "iaa",
+        &files,
+        &["--actuators", p(&act), "--from", "0.83", "--to", "0.95"],
+    );
+    let server = start(|_| {});
+    let url = format!("{}/v1/induced-accelerations", server.url());
+    let (mut req, _) = shared_trial_request(
+        &files.model,
+        Some(&act),
+        &files.q,
+        &files.u,
+        &files.udot,
+        files.forces.as_ref().unwrap(),
+        &files.grf_xml,
+    );
+    req["interval"] = json!({"from_s": 0.83, "to_s": 0.95});
+    let (s, _, body) = post_json(&url, &req);
+    assert_eq!(s, 200, "{body}");
+    assert_eq!(
+        numbers(&body),
+        numbers(&cli),
+        "JSON route differs from the CLI on gait2354"
+    );
+    let options = json!({"interval": {"from_s": 0.83, "to_s": 0.95}});
+    let (s, b) = post_bytes(client().post(&url).multipart(trial_form(
+        &options,
+        &files,
+        Some(&act),
+        true,
+        true,
+        true,
+    )));
+    assert_eq!(s, 200, "{}", String::from_utf8_lossy(&b));
+    let mp = json_of(&b);
+    assert_eq!(
+        numbers(&mp),
+        numbers(&cli),
+        "multipart route differs from the CLI on gait2354"
+    );
+    assert_eq!(mp["computed_by"], body["computed_by"]);
+}
+
+/// A JSON request with the coordinates only (speeds and accelerations dropped).
+fn q_only(mut req: Value) -> Value {
+    let k = req["kinematics"].as_object_mut().unwrap();
+    k.remove("speeds");
+    k.remove("accelerations");
+    req
+}
+
+#[test]
+fn coordinates_only_requests_are_filtered_as_the_cli_filters() {
+    let (files, act) = default_swing_files();
+    let q_files = files.without_rates();
+    let server = start(|_| {});
+    let iaa_url = format!("{}/v1/induced-accelerations", server.url());
+    let ip_url = format!("{}/v1/induced-positions", server.url());
+    let base = {
+        let mut r = q_only(default_swing_request(&files, &act));
+        r["contact"] = json!({"model": "weld", "bodies": ["calcn_l"]});
+        r
+    };
+    let common = [
+        "--actuators",
+        p(&act),
+        "--contact",
+        "weld",
+        "--contact-bodies",
+        "calcn_l",
+    ];
+    // (the request's filter, the CLI's flags, what processing.kinematics says)
+    let variants: [(Option<Value>, &[&str], &str); 3] = [
+        (
+            Some(json!({"cutoff_Hz": 8.5})),
+            &["--filter-hz", "8.5"],
+            "cutoff 8.5 Hz",
+        ),
+        (
+            Some(json!({"enabled": false})),
+            &["--no-filter"],
+            "q not filtered",
+        ),
+        (None, &[], "cutoff 6 Hz"),
+    ];
+    let mut seen: Vec<Value> = Vec::new();
+    for (filter, flags, says) in variants {
+        let mut req = base.clone();
+        if let Some(f) = &filter {
+            req["filter"] = f.clone();
+        }
+        // induced accelerations, JSON
+        let mut a: Vec<&str> = common.to_vec();
+        a.extend(["--from", "0.05", "--to", "0.07"]);
+        a.extend(flags);
+        let cli_iaa = cli_on_files("iaa", &q_files, &a);
+        let mut r = req.clone();
+        r["interval"] = json!({"from_s": 0.05, "to_s": 0.07});
+        let (s, _, body) = post_json(&iaa_url, &r);
+        assert_eq!(s, 200, "{filter:?}: {body}");
+        assert_eq!(
+            numbers(&body),
+            numbers(&cli_iaa),
+            "{filter:?}: induced accelerations (JSON) differ from the CLI"
+        );
+        // induced accelerations, multipart (q part only)
+        let mut options = json!({
+            "model_id": "gaitdecomp-default-23dof",
+            "contact": {"model": "weld", "bodies": ["calcn_l"]},
+            "interval": {"from_s": 0.05, "to_s": 0.07},
+        });
+        if let Some(f) = &filter {
+            options["filter"] = f.clone();
+        }
+        let (s, b) = post_bytes(client().post(&iaa_url).multipart(trial_form(
+            &options,
+            &files,
+            Some(&act),
+            false,
+            false,
+            true,
+        )));
+        assert_eq!(s, 200, "{}", String::from_utf8_lossy(&b));
+        assert_eq!(
+            numbers(&json_of(&b)),
+            numbers(&cli_iaa),
+            "{filter:?}: induced accelerations (multipart) differ from the CLI"
+        );
+        // induced positions, JSON: the processing says what was done
+        let mut a: Vec<&str> = common.to_vec();
+        a.extend(["--from", "0.0", "--to", "0.143", "--side", "r"]);
+        a.extend(flags);
+        let cli_ip = cli_on_files("analyze", &q_files, &a);
+        let mut r = req.clone();
+        r["interval"] = json!({"from_s": 0.0, "to_s": 0.143});
+        r["side"] = json!("r");
+        let (s, _, body) = post_json(&ip_url, &r);
+        assert_eq!(s, 200, "{filter:?}: {body}");
+        assert_eq!(
+            numbers(&body),
+            numbers(&cli_ip),
+            "{filter:?}: induced positions (JSON) differ from the CLI"
+        );
+        let processing = body["processing"]["kinematics"].as_str().unwrap();
+        assert!(processing.contains(says), "{filter:?}: {processing}");
+        // each filter gives other numbers (the request's filter is not ignored)
+        let acc = cli_iaa["frames"][10]["udot_measured"].clone();
+        assert!(
+            !seen.contains(&acc),
+            "{filter:?}: the same u̇ as another filter"
+        );
+        seen.push(acc);
+    }
+}
+
+#[test]
+fn shared_gait2354_ik_motion_is_filtered_as_the_cli_filters() {
+    let Some(shared) = common::shared_dir() else {
+        return;
+    };
+    let t = shared.join("opensim/trials/gait2354_walk1");
+    let act = t.join("gait2354_CMC_Actuators.xml");
+    // inverse-kinematics output: q only, degrees, 60 Hz
+    let ik = t.join("subject01_walk1_ik.mot");
+    let files = TrialFiles {
+        dir: t.clone(),
+        model: shared.join("opensim/models/gait2354_subject01.osim"),
+        q: ik.clone(),
+        u: std::path::PathBuf::new(),
+        udot: std::path::PathBuf::new(),
+        forces: Some(t.join("subject01_walk1_Actuation_force.sto")),
+        grf_xml: t.join("subject01_walk1_grf.xml"),
+        grf_mot: t.join("subject01_walk1_grf.mot"),
+    };
+    let (req, _) = shared_trial_request(
+        &files.model,
+        Some(&act),
+        &ik,
+        &ik,
+        &ik,
+        files.forces.as_ref().unwrap(),
+        &files.grf_xml,
+    );
+    let mut req = q_only(req);
+    req["interval"] = json!({"from_s": 0.85, "to_s": 0.95});
+    let server = start(|_| {});
+    let url = format!("{}/v1/induced-accelerations", server.url());
+    let window = ["--actuators", p(&act), "--from", "0.85", "--to", "0.95"];
+    for (filter, flag) in [
+        (json!({"cutoff_Hz": 10}), vec!["--filter-hz", "10"]),
+        (json!({"enabled": false}), vec!["--no-filter"]),
+    ] {
+        let mut a = window.to_vec();
+        a.extend(flag);
+        let cli = cli_on_files("iaa", &files, &a);
+        let mut r = req.clone();
+        r["filter"] = filter.clone();
+        let (s, _, body) = post_json(&url, &r);
+        assert_eq!(s, 200, "{filter}: {body}");
+        assert_eq!(
+            numbers(&body),
+            numbers(&cli),
+            "{filter}: JSON route differs from the CLI on the IK motion"
+        );
+        let options = json!({"interval": {"from_s": 0.85, "to_s": 0.95}, "filter": filter});
+        let (s, b) = post_bytes(client().post(&url).multipart(trial_form(
+            &options,
+            &files,
+            Some(&act),
+            true,
+            false,
+            true,
+        )));
+        assert_eq!(s, 200, "{}", String::from_utf8_lossy(&b));
+        assert_eq!(
+            numbers(&json_of(&b)),
+            numbers(&cli),
+            "{filter}: multipart route differs from the CLI on the IK motion"
+        );
+    }
+    // 25 Hz is below the Nyquist frequency of 60 Hz sampling but above what the double pass allows
+    let mut r = req.clone();
+    r["filter"] = json!({"cutoff_Hz": 25});
+    let (s, _, p) = post_json(&url, &r);
+    assert_eq!(
+        (s, p["pointer"].as_str()),
+        (422, Some("/filter/cutoff_Hz")),
+        "{p}"
+    );
+    assert_eq!(p["type"], "urn:gaitdecomp:problem:bad-filter");
+    assert!(p["detail"].as_str().unwrap().contains("24.06 Hz"), "{p}");
 }

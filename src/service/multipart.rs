@@ -1,6 +1,8 @@
-//! `multipart/form-data` requests: the files a lab has (.osim, IK/CMC .sto/.mot, actuator
-//! forces, ExternalLoads .xml + its GRF data, CMC actuator .xml) with the options as a JSON
-//! part, parsed into the same domain types as the JSON requests.
+//! `multipart/form-data` requests of both analyses: the files a lab has (.osim, IK/CMC
+//! .sto/.mot, actuator forces, ExternalLoads .xml + its GRF data, CMC actuator .xml) with the
+//! options as a JSON part, parsed into the same domain types as the JSON requests. The parts
+//! are the same for both; only the `options` part differs ([`MultipartOptions`],
+//! [`IaaMultipartOptions`]).
 
 use std::collections::BTreeMap;
 
@@ -9,14 +11,15 @@ use axum::extract::{FromRequest, Multipart};
 use axum::http::{HeaderMap, Request};
 use serde::Deserialize;
 
-use crate::commands::iaa::{IaaArgs, TrialInputs};
+use crate::commands::iaa::IaaArgs;
 use crate::io::external_loads::ExternalLoads;
 use crate::io::storage::Storage;
 use crate::service::error::{parse_json, ApiError};
 use crate::service::models::Registry;
 use crate::service::request::{
-    locate, parse_inline_at, positions_args, AngleUnitJson, ContactJson, EventsJson, GroupsJson,
-    IntegrationJson, IntervalJson, Limits, PositionsJob, PositionsOptions, Prepared, SideJson,
+    iaa_job, locate, parse_inline_at, positions_args, trial_inputs, AngleUnitJson, ContactJson,
+    EventsJson, FilterJson, GroupsJson, IaaJob, IntegrationJson, IntervalJson, Limits,
+    PositionsJob, PositionsOptions, Prepared, SideJson,
 };
 use crate::Error;
 
@@ -40,6 +43,7 @@ pub struct MultipartOptions {
     pub model_id: Option<String>,
     pub angle_unit: Option<AngleUnitJson>,
     pub contact: Option<ContactJson>,
+    pub filter: Option<FilterJson>,
     pub interval: Option<IntervalJson>,
     pub side: Option<SideJson>,
     pub stride: Option<usize>,
@@ -48,6 +52,26 @@ pub struct MultipartOptions {
     pub events: Option<EventsJson>,
     pub induced_velocities: Option<bool>,
     pub residual_threshold_deg: Option<f64>,
+}
+
+/// The `options` part of a multipart induced acceleration analysis.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct IaaMultipartOptions {
+    pub model_id: Option<String>,
+    pub angle_unit: Option<AngleUnitJson>,
+    pub contact: Option<ContactJson>,
+    pub filter: Option<FilterJson>,
+    pub interval: Option<IntervalJson>,
+    pub joint_moments: Option<bool>,
+}
+
+/// The options both analyses read while preparing the inputs.
+struct Common<'a> {
+    model_id: &'a Option<String>,
+    angle_unit: Option<AngleUnitJson>,
+    contact: &'a Option<ContactJson>,
+    filter: &'a Option<FilterJson>,
 }
 
 /// The parts as text, read on the async side (no parsing of their contents yet).
@@ -121,17 +145,23 @@ impl Parts {
         Storage::parse(self.required(name, what)?, name).map_err(|e| lib(e.into()))
     }
 
-    /// The induced position analysis of these parts.
-    pub fn into_positions_job(
-        self,
+    /// The options part as `T` (all defaults when absent).
+    fn options<T: serde::de::DeserializeOwned + Default>(&self) -> Result<T, ApiError> {
+        match self.parts.get("options") {
+            Some(t) => parse_json(t.as_bytes()).map_err(in_options_part),
+            None => Ok(T::default()),
+        }
+    }
+
+    /// The part both analyses share: model, kinematics (u and u̇ from the parts, or derived
+    /// from q), actuator forces, external loads, contact.
+    fn prepare(
+        &self,
+        o: Common,
         registry: &Registry,
         limits: &Limits,
-    ) -> Result<PositionsJob, ApiError> {
-        let options: MultipartOptions = match self.parts.get("options") {
-            Some(t) => parse_json(t.as_bytes()).map_err(in_options_part)?,
-            None => MultipartOptions::default(),
-        };
-        let (model_id, model) = match (&options.model_id, self.parts.get("model")) {
+    ) -> Result<(Prepared, IaaArgs), ApiError> {
+        let (model_id, model) = match (o.model_id, self.parts.get("model")) {
             (Some(id), None) => {
                 let entry = registry.get(id).ok_or_else(|| ApiError::UnknownModel {
                     id: id.clone(),
@@ -177,13 +207,33 @@ impl Parts {
             }
         };
         let q = self.storage("kinematics", "generalized coordinates .sto/.mot")?;
-        let u = self.storage("speeds", "generalized speeds .sto")?;
-        let ud = self.storage("accelerations", "generalized accelerations .sto")?;
-        for (name, s) in [("kinematics", &q), ("speeds", &u), ("accelerations", &ud)] {
-            if s.n_rows() > limits.max_frames {
+        let rates = match (self.parts.get("speeds"), self.parts.get("accelerations")) {
+            (None, None) => None,
+            (Some(u), Some(ud)) => Some((
+                Storage::parse(u, "speeds").map_err(|e| lib(e.into()))?,
+                Storage::parse(ud, "accelerations").map_err(|e| lib(e.into()))?,
+            )),
+            (u, _) => {
+                let missing = if u.is_none() {
+                    "speeds"
+                } else {
+                    "accelerations"
+                };
+                return Err(bad(
+                    format!("part '{missing}' is missing: give both speeds and accelerations (the .sto files on the kinematics' grid), or neither (then they are derived from the kinematics part)"),
+                    Some(missing),
+                ));
+            }
+        };
+        let mut sizes = vec![("kinematics", q.n_rows())];
+        if let Some((u, ud)) = &rates {
+            sizes.extend([("speeds", u.n_rows()), ("accelerations", ud.n_rows())]);
+        }
+        for (name, rows) in sizes {
+            if rows > limits.max_frames {
                 return Err(ApiError::LimitExceeded {
                     what: "kinematics frames",
-                    value: s.n_rows(),
+                    value: rows,
                     limit: limits.max_frames,
                     at: crate::service::error::Location {
                         part: Some(name.into()),
@@ -205,9 +255,39 @@ impl Parts {
         )?;
         let external = ExternalLoads::from_parts(specs, data).map_err(|e| lib(e.into()))?;
         let mut iaa = IaaArgs {
-            angles: options.angle_unit.map(|a| a.unit()),
+            angles: o.angle_unit.map(|a| a.unit()),
             ..IaaArgs::default()
         };
+        crate::service::request::apply_contact(o.contact, &mut iaa);
+        let model_name = model.name.clone();
+        let inputs = trial_inputs(model, q, rates, external, &mut iaa, o.filter, "options#")
+            .map_err(in_options_part)?;
+        Ok((
+            Prepared {
+                model_id,
+                model_name,
+                inputs,
+                forces,
+                options_at: "options#",
+            },
+            iaa,
+        ))
+    }
+
+    /// The induced position analysis of these parts.
+    pub fn into_positions_job(
+        self,
+        registry: &Registry,
+        limits: &Limits,
+    ) -> Result<PositionsJob, ApiError> {
+        let options: MultipartOptions = self.options()?;
+        let common = Common {
+            model_id: &options.model_id,
+            angle_unit: options.angle_unit,
+            contact: &options.contact,
+            filter: &options.filter,
+        };
+        let (prepared, iaa) = self.prepare(common, registry, limits)?;
         let po = PositionsOptions {
             contact: options.contact.clone(),
             interval: options.interval.clone(),
@@ -219,20 +299,38 @@ impl Parts {
             induced_velocities: options.induced_velocities,
             residual_threshold_deg: options.residual_threshold_deg,
         };
-        crate::service::request::apply_contact(&po.contact, &mut iaa);
-        let model_name = model.name.clone();
-        let inputs = TrialInputs::new(model, q, u, ud, external, &iaa).map_err(lib)?;
         let (args, overrides) = positions_args(&po, iaa, "options#").map_err(in_options_part)?;
         Ok(PositionsJob {
-            prepared: Prepared {
-                model_id,
-                model_name,
-                inputs,
-                forces,
-            },
+            prepared,
             overrides,
             args,
         })
+    }
+
+    /// The induced acceleration analysis of these parts.
+    pub fn into_iaa_job(self, registry: &Registry, limits: &Limits) -> Result<IaaJob, ApiError> {
+        let options: IaaMultipartOptions = self.options()?;
+        let common = Common {
+            model_id: &options.model_id,
+            angle_unit: options.angle_unit,
+            contact: &options.contact,
+            filter: &options.filter,
+        };
+        let (prepared, _) = self.prepare(common, registry, limits)?;
+        let job = iaa_job(
+            prepared,
+            options.interval,
+            options.joint_moments,
+            "options#",
+        )
+        .map_err(in_options_part)?;
+        if !job.joint_moments && job.prepared.forces.is_none() {
+            return Err(bad(
+                "part 'forces' (actuator forces .sto, e.g. Actuation_force.sto) is missing: it is required unless options.joint_moments is true",
+                Some("forces"),
+            ));
+        }
+        Ok(job)
     }
 }
 
