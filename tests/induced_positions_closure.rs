@@ -92,7 +92,11 @@ fn opensim_forward_simulation_closes_to_the_integration_error() {
                 u.column(name).unwrap(),
                 a.column(name).unwrap(),
             );
-            integ.integrate(|f| ac[rows[f]], &mut v, &mut dq);
+            integ.integrate(
+                &rows.iter().map(|&r| ac[r]).collect::<Vec<_>>(),
+                &mut v,
+                &mut dq,
+            );
             let last = t.len() - 1;
             let rule_error =
                 qc[rows[last]] - qc[rows[0]] - uc[rows[0]] * (t[last] - t[0]) - dq[last];

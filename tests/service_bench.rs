@@ -75,11 +75,48 @@ fn service_latency_and_throughput() {
         c.deadline = Duration::from_secs(120);
     });
     let url = format!("{}/v1/induced-positions", server.url());
-    let req = standing_request(100, Some(20.0));
+    let mut req = standing_request(100, Some(20.0));
     bench(
-        "built-in model, 100 frames, 42 muscles",
+        "built-in model, 100 frames, 42 muscles, values at t1 (default)",
         &url,
         serde_json::to_vec(&req).unwrap(),
+        60,
+        120,
+        2,
+    );
+    req["time_series"] = json!(true);
+    bench(
+        "built-in model, 100 frames, 42 muscles, with time_series",
+        &url,
+        serde_json::to_vec(&req).unwrap(),
+        60,
+        120,
+        2,
+    );
+    // The built-in model's swing fixture (toe-off onwards, weld contact on the stance foot),
+    // 100 frames of it.
+    let mut swing: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/fixtures/trials/default_swing/request.json"
+        ))
+        .unwrap(),
+    )
+    .unwrap();
+    swing["interval"] = json!({"from_s": 0.0, "to_s": 0.099});
+    bench(
+        "built-in model swing fixture, 100 frames (0-0.099 s), values at t1 (default)",
+        &url,
+        serde_json::to_vec(&swing).unwrap(),
+        60,
+        120,
+        2,
+    );
+    swing["time_series"] = json!(true);
+    bench(
+        "built-in model swing fixture, 100 frames, with time_series",
+        &url,
+        serde_json::to_vec(&swing).unwrap(),
         60,
         120,
         2,

@@ -29,9 +29,12 @@ fn p(x: &std::path::Path) -> &str {
     x.to_str().unwrap()
 }
 
-/// `gaitdecomp analyze` on the files, with extra flags.
+/// `gaitdecomp analyze` on the files, with extra flags, values at t1 only (the service's
+/// default, `time_series` not asked).
 fn cli_analyze(files: &TrialFiles, extra: &[&str]) -> Value {
-    cli_on_files("analyze", files, extra)
+    let mut a = vec!["--no-time-series"];
+    a.extend(extra);
+    cli_on_files("analyze", files, &a)
 }
 
 /// `gaitdecomp <command>` (`iaa` or `analyze`) on the files, with extra flags.
@@ -118,6 +121,21 @@ fn built_in_model_json_and_multipart_equal_the_cli_bit_for_bit() {
         numbers(&mp),
         numbers(&cli),
         "multipart route differs from the CLI"
+    );
+
+    assert!(body.get("time_series").is_none(), "series only when asked");
+
+    // with the per-frame series asked: the CLI's full document
+    let mut with_series = req.clone();
+    with_series["time_series"] = json!(true);
+    let (status, _, b) = post_json(&url, &with_series);
+    assert_eq!(status, 200, "{b}");
+    let cli_full = cli_on_files("analyze", &files, &["--side", "r"]);
+    assert!(cli_full["time_series"]["contributors"]["vasti_r"].is_array());
+    assert_eq!(
+        numbers(&b),
+        numbers(&cli_full),
+        "time_series differ from the CLI"
     );
 
     // inline model (osim text) gives the same numbers
@@ -768,7 +786,7 @@ fn coordinates_only_requests_are_filtered_as_the_cli_filters() {
         let mut a: Vec<&str> = common.to_vec();
         a.extend(["--from", "0.0", "--to", "0.143", "--side", "r"]);
         a.extend(flags);
-        let cli_ip = cli_on_files("analyze", &q_files, &a);
+        let cli_ip = cli_analyze(&q_files, &a);
         let mut r = req.clone();
         r["interval"] = json!({"from_s": 0.0, "to_s": 0.143});
         r["side"] = json!("r");

@@ -48,9 +48,13 @@ pub fn induced_positions(s: &AccelerationSeries, rule: Integration) -> InducedPo
     let zeros = || vec![vec![0.0; nq]; nf];
     let mut positions = vec![zeros(); nc];
     let mut velocities = vec![zeros(); nc];
+    let mut a = vec![0.0; nf];
     for c in 0..nc {
         for k in 0..nq {
-            integ.integrate(|f| (s.acc)(f, c, k), &mut v, &mut q);
+            for (f, x) in a.iter_mut().enumerate() {
+                *x = (s.acc)(f, c, k);
+            }
+            integ.integrate(&a, &mut v, &mut q);
             for f in 0..nf {
                 positions[c][f][k] = q[f];
                 velocities[c][f][k] = v[f];
@@ -59,7 +63,10 @@ pub fn induced_positions(s: &AccelerationSeries, rule: Integration) -> InducedPo
     }
     let mut measured = zeros();
     for k in 0..nq {
-        integ.integrate(|f| s.udot_measured[f][k], &mut v, &mut q);
+        for (f, x) in a.iter_mut().enumerate() {
+            *x = s.udot_measured[f][k];
+        }
+        integ.integrate(&a, &mut v, &mut q);
         for f in 0..nf {
             measured[f][k] = q[f];
         }

@@ -77,9 +77,11 @@ impl DoubleIntegrator {
         self.rule
     }
 
-    /// Integrates `a` (one sample per grid point, read through `get(k)`) into `v` and `q`.
-    pub fn integrate(&self, get: impl Fn(usize) -> f64, v: &mut [f64], q: &mut [f64]) {
+    /// Integrates `a` (one sample per grid point) into `v` and `q`.
+    pub fn integrate(&self, a: &[f64], v: &mut [f64], q: &mut [f64]) {
         let n = self.t.len();
+        assert!(a.len() == n && v.len() == n && q.len() == n);
+        let get = |k: usize| a[k];
         let t = &self.t;
         v[0] = 0.0;
         q[0] = 0.0;
@@ -138,7 +140,7 @@ mod tests {
         let t = grid();
         let d = DoubleIntegrator::new(&t, Integration::Trapezoid);
         let (mut v, mut q) = (vec![0.0; t.len()], vec![0.0; t.len()]);
-        d.integrate(|_| 2.0, &mut v, &mut q);
+        d.integrate(&vec![2.0; t.len()], &mut v, &mut q);
         let tn = t[t.len() - 1] - t[0];
         assert!((v[t.len() - 1] - 2.0 * tn).abs() < 1e-14);
         // trapezoid of a linear v is exact too
@@ -152,7 +154,8 @@ mod tests {
         let d = DoubleIntegrator::new(&t, Integration::CubicSpline);
         let (mut v, mut q) = (vec![0.0; n], vec![0.0; n]);
         let t0 = t[0];
-        d.integrate(|k| 1.0 - 3.0 * (t[k] - t0), &mut v, &mut q);
+        let a: Vec<f64> = t.iter().map(|&x| 1.0 - 3.0 * (x - t0)).collect();
+        d.integrate(&a, &mut v, &mut q);
         for k in 0..n {
             let s = t[k] - t0;
             assert!((q[k] - (s * s / 2.0 - s.powi(3) / 2.0)).abs() < 1e-15);
@@ -163,7 +166,11 @@ mod tests {
             let tt: Vec<f64> = (0..=m).map(|i| i as f64 / m as f64).collect();
             let d = DoubleIntegrator::new(&tt, Integration::CubicSpline);
             let (mut v, mut q) = (vec![0.0; m + 1], vec![0.0; m + 1]);
-            d.integrate(|k| (3.0 * tt[k]).sin(), &mut v, &mut q);
+            d.integrate(
+                &tt.iter().map(|&x| (3.0 * x).sin()).collect::<Vec<_>>(),
+                &mut v,
+                &mut q,
+            );
             (q[m] - (1.0 / 3.0 - (3.0f64).sin() / 9.0)).abs()
         };
         let (e1, e2) = (err(20), err(40));
@@ -171,7 +178,11 @@ mod tests {
             let tt: Vec<f64> = (0..=20).map(|i| i as f64 / 20.0).collect();
             let d = DoubleIntegrator::new(&tt, Integration::Trapezoid);
             let (mut v, mut q) = (vec![0.0; 21], vec![0.0; 21]);
-            d.integrate(|k| (3.0 * tt[k]).sin(), &mut v, &mut q);
+            d.integrate(
+                &tt.iter().map(|&x| (3.0 * x).sin()).collect::<Vec<_>>(),
+                &mut v,
+                &mut q,
+            );
             (q[20] - (1.0 / 3.0 - (3.0f64).sin() / 9.0)).abs()
         };
         assert!(e1 / e2 > 7.0, "convergence ratio {}", e1 / e2);

@@ -15,7 +15,8 @@ use crate::analysis::groups::{joint_class, muscle_groups, GroupOverrides, Muscle
 use crate::analysis::induced_positions::{induced_positions, AccelerationSeries, InducedPositions};
 use crate::analysis::integration::Integration;
 use crate::commands::iaa::{
-    problem_for_rows, read_inputs, run_problem_parallel, IaaArgs, IaaProblem, IaaRun, TrialInputs,
+    problem_for_rows, problem_sharing_loads, read_inputs, run_problem_parallel, IaaArgs,
+    IaaProblem, IaaRun, TrialInputs,
 };
 use crate::dynamics::{self, Data};
 use crate::error::{Error, InputError};
@@ -593,7 +594,13 @@ pub fn analyze(
         );
         actuator_part = Some((problem, run, ip));
     }
-    let jm_problem = problem_for_rows(inputs, chosen.rows.clone(), None, true)?;
+    let jm_problem = problem_sharing_loads(
+        inputs,
+        chosen.rows.clone(),
+        None,
+        true,
+        actuator_part.as_ref().map(|(p, _, _)| p),
+    )?;
     let jm_run = run_problem_parallel(&jm_problem, args.threads)?;
     let jm_ip = positions_of(&jm_problem, &jm_run, args.integration);
 

@@ -258,6 +258,19 @@ pub fn problem_for_rows(
     forces: Option<&Storage>,
     joint_moments: bool,
 ) -> Result<IaaProblem, Error> {
+    problem_sharing_loads(inputs, rows, forces, joint_moments, None)
+}
+
+/// [`problem_for_rows`], taking the load splines of `fitted` (a problem on the same rows of
+/// the same inputs) instead of fitting them again: the actuator and joint-moment analyses of
+/// one request share one fit.
+pub fn problem_sharing_loads(
+    inputs: &TrialInputs,
+    rows: Vec<usize>,
+    forces: Option<&Storage>,
+    joint_moments: bool,
+    fitted: Option<&IaaProblem>,
+) -> Result<IaaProblem, Error> {
     let kin = &inputs.kinematics;
     let loads = &inputs.loads;
     let times: Vec<f64> = rows.iter().map(|&r| kin.time[r]).collect();
@@ -278,7 +291,10 @@ pub fn problem_for_rows(
     let span = [times[0], times[times.len() - 1]];
     let kin_span = time_span(kin);
     let refit = (span[1] - span[0]) < 0.5 * (kin_span[1] - kin_span[0]);
-    let loads = if refit {
+    let shared = fitted.filter(|p| p.rows == rows);
+    let loads = if let Some(p) = shared {
+        std::borrow::Cow::Borrowed(&p.loads)
+    } else if refit {
         std::borrow::Cow::Owned(LoadSplines::fit(
             &inputs.model,
             &inputs.external,

@@ -517,8 +517,17 @@ impl GcvSpline {
         } else {
             (3, error_variance)
         };
-        let coefficients = gcvspl::fit(half_order, &x, &y, md, val)
-            .ok_or_else(|| invalid("GCVSpline: the smoothing-parameter search did not converge"))?;
+        // All-zero data (the swing foot's GRF columns) fit to all-zero coefficients whatever
+        // the smoothing parameter: every operation of the band solve acts on zeros. The
+        // search is skipped: bit-identical where it ends, and the exact answer where it would
+        // not (on long all-zero columns it exhausts its step limit; see the tests).
+        let coefficients = if y.iter().all(|&v| v == 0.0) {
+            vec![0.0; y.len()]
+        } else {
+            gcvspl::fit(half_order, &x, &y, md, val).ok_or_else(|| {
+                invalid("GCVSpline: the smoothing-parameter search did not converge")
+            })?
+        };
         Ok(GcvSpline {
             half_order,
             error_variance,
@@ -1811,6 +1820,40 @@ impl Function {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn all_zero_data_fits_to_exact_zeros_as_the_full_search_does() {
+        let (mut searched, mut gave_up) = (0, 0);
+        for m in 1..=4usize {
+            for n in [2 * m, 7, 60, 241] {
+                if n < 2 * m {
+                    continue;
+                }
+                let x: Vec<f64> = (0..n).map(|i| 0.001 * i as f64 + 0.37).collect();
+                let y = vec![0.0; n];
+                for (md, val) in [(3, 0.0), (2, 0.0), (3, 1e-3), (3, 25.0)] {
+                    // Where Woltring's search ends, it ends at exact zeros; on long all-zero
+                    // columns it may not end at all (it gives up after its step limit), and
+                    // the zero spline is still the exact answer for every smoothing parameter.
+                    match super::gcvspl::fit(m, &x, &y, md, val) {
+                        Some(c) => {
+                            searched += 1;
+                            assert!(
+                                c.iter().all(|v| v.to_bits() == 0),
+                                "m {m}, n {n}, md {md}, val {val}: {c:?}"
+                            );
+                        }
+                        None => gave_up += 1,
+                    }
+                    let ev = if md == 2 { -1.0 } else { val };
+                    let f = super::GcvSpline::new(m, ev, x.clone(), y.clone()).unwrap();
+                    assert!(f.coefficients.iter().all(|v| v.to_bits() == 0));
+                }
+            }
+        }
+        assert!(searched > 0, "the comparison with the search ran");
+        println!("all-zero fits: {searched} searched, {gave_up} gave up");
+    }
+
     use super::*;
 
     fn parse(xml_text: &str) -> Result<Function, ModelError> {

@@ -51,6 +51,7 @@ pub struct MultipartOptions {
     pub groups: Option<GroupsJson>,
     pub events: Option<EventsJson>,
     pub induced_velocities: Option<bool>,
+    pub time_series: Option<bool>,
     pub residual_threshold_deg: Option<f64>,
 }
 
@@ -297,6 +298,7 @@ impl Parts {
             groups: options.groups.clone(),
             events: options.events.clone(),
             induced_velocities: options.induced_velocities,
+            time_series: options.time_series,
             residual_threshold_deg: options.residual_threshold_deg,
         };
         let (args, overrides) = positions_args(&po, iaa, "options#").map_err(in_options_part)?;

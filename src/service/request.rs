@@ -201,6 +201,7 @@ pub struct PositionsOptions {
     pub groups: Option<GroupsJson>,
     pub events: Option<EventsJson>,
     pub induced_velocities: Option<bool>,
+    pub time_series: Option<bool>,
     pub residual_threshold_deg: Option<f64>,
 }
 
@@ -220,6 +221,7 @@ pub struct PositionsRequest {
     pub groups: Option<GroupsJson>,
     pub events: Option<EventsJson>,
     pub induced_velocities: Option<bool>,
+    pub time_series: Option<bool>,
     pub residual_threshold_deg: Option<f64>,
     pub filter: Option<FilterJson>,
 }
@@ -847,7 +849,9 @@ pub fn positions_args(
         event_threshold: threshold,
         event_hysteresis: hysteresis,
         velocities: o.induced_velocities.unwrap_or(false),
-        time_series: true,
+        // The per-frame series are nearly all of an answer's size (MBs for a stride): a report
+        // pipeline wants the contributions at t1, a plotting client asks for the series.
+        time_series: o.time_series.unwrap_or(false),
         threads: 1,
         residual_threshold: residual,
     };
@@ -866,6 +870,7 @@ impl PositionsRequest {
             groups: o.groups.clone(),
             events: o.events.clone(),
             induced_velocities: o.induced_velocities,
+            time_series: o.time_series,
             residual_threshold_deg: o.residual_threshold_deg,
         }
     }
