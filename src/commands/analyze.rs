@@ -19,6 +19,7 @@ use crate::commands::iaa::{
     IaaProblem, IaaRun, TrialInputs,
 };
 use crate::dynamics::{self, Data};
+use crate::trial::LoadSplines;
 use crate::error::{Error, InputError};
 use crate::geometry::PathScratch;
 use crate::io::storage::Storage;
@@ -79,7 +80,11 @@ fn deg_or_m(model: &Model, k: usize, x: f64) -> f64 {
 
 /// Vertical force series (time, F_y) of the external load applied to `body`.
 fn vertical_force(inputs: &TrialInputs, body: usize) -> Option<(Vec<f64>, Vec<f64>)> {
-    let i = inputs.loads.channels.iter().position(|c| c.body == body)?;
+    let i = inputs
+        .load_layout
+        .channels
+        .iter()
+        .position(|c| c.body == body)?;
     let cols = inputs.external.columns(i);
     let f = cols.force?;
     Some((
@@ -189,12 +194,17 @@ fn infer_side(inputs: &TrialInputs, args: &AnalyzeArgs, row: usize) -> (Option<S
         return (args.side, false);
     }
     let t = inputs.kinematics.time[row];
+    // The loads at t, from a fit of the samples around t (equal to the whole-file fit there
+    // to rounding); a fit that fails here fails again, with its message, in the analysis.
+    let Ok(loads) = LoadSplines::fit(&inputs.model, &inputs.external, Some([t, t])) else {
+        return (None, false);
+    };
     let off: Vec<Side> = [Side::Right, Side::Left]
         .into_iter()
         .filter(|&s| {
             foot_of(inputs, s)
-                .and_then(|b| inputs.loads.channels.iter().position(|c| c.body == b))
-                .map(|i| inputs.loads.force_at(i, t).norm() <= args.event_threshold)
+                .and_then(|b| loads.channels.iter().position(|c| c.body == b))
+                .map(|i| loads.force_at(i, t).norm() <= args.event_threshold)
                 .unwrap_or(false)
         })
         .collect();

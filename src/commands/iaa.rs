@@ -158,7 +158,11 @@ fn apply_locks(model: &Model, kin: &mut Kinematics) {
 pub struct TrialInputs {
     pub model: Model,
     pub kinematics: Kinematics,
-    pub loads: LoadSplines,
+    /// The external loads' channels (bodies, frames, columns), validated against the model.
+    /// Fitted only around the first kinematics time, so not for values: an analysis fits its
+    /// own span ([`problem_for_rows`]), which is where nearly all the fitting cost is saved
+    /// when a lab sends a whole trial and asks for part of it.
+    pub load_layout: LoadSplines,
     /// The measured loads as read (for events).
     pub external: ExternalLoads,
     pub settings: ContactSettings,
@@ -234,14 +238,15 @@ impl TrialInputs {
         processing: String,
     ) -> Result<TrialInputs, Error> {
         apply_locks(&model, &mut kinematics);
-        let loads = LoadSplines::fit(&model, &external, Some(time_span(&kinematics)))?;
-        let settings = contact_settings(&model, &loads, options)?;
+        let t0 = kinematics.time[0];
+        let load_layout = LoadSplines::fit(&model, &external, Some([t0, t0]))?;
+        let settings = contact_settings(&model, &load_layout, options)?;
         let mut warnings: Vec<String> = model.warnings.clone();
         warnings.extend(kinematics.warnings.iter().cloned());
         Ok(TrialInputs {
             model,
             kinematics,
-            loads,
+            load_layout,
             external,
             settings,
             warnings,
@@ -272,15 +277,16 @@ pub fn problem_sharing_loads(
     fitted: Option<&IaaProblem>,
 ) -> Result<IaaProblem, Error> {
     let kin = &inputs.kinematics;
-    let loads = &inputs.loads;
+    let load_time = &inputs.external.data.time;
+    let range = [load_time[0], load_time[load_time.len() - 1]];
     let times: Vec<f64> = rows.iter().map(|&r| kin.time[r]).collect();
     for &t in &times {
-        if t < loads.time_range[0] - 1e-9 || t > loads.time_range[1] + 1e-9 {
+        if t < range[0] - 1e-9 || t > range[1] + 1e-9 {
             return Err(InputError::new(
                 "time-grids-do-not-overlap",
                 format!(
                     "kinematics time {t} s is outside the external loads' time range [{}, {}] s",
-                    loads.time_range[0], loads.time_range[1]
+                    range[0], range[1]
                 ),
             )
             .at(loads_source(inputs))
@@ -294,14 +300,13 @@ pub fn problem_sharing_loads(
     let shared = fitted.filter(|p| p.rows == rows);
     let loads = if let Some(p) = shared {
         std::borrow::Cow::Borrowed(&p.loads)
-    } else if refit {
+    } else {
+        let window = if refit { span } else { kin_span };
         std::borrow::Cow::Owned(LoadSplines::fit(
             &inputs.model,
             &inputs.external,
-            Some(span),
+            Some(window),
         )?)
-    } else {
-        std::borrow::Cow::Borrowed(loads)
     };
     let mut warnings = inputs.warnings.clone();
     let mut model = inputs.model.clone();
