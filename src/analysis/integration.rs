@@ -34,10 +34,16 @@ impl Integration {
 pub struct DoubleIntegrator {
     rule: Integration,
     t: Vec<f64>,
-    /// Natural-spline tridiagonal system, factored (Thomas algorithm): sub-diagonal factors and
-    /// pivots of the interior unknowns.
+    /// Natural-spline tridiagonal system, factored (Thomas algorithm): sub-diagonal factors of
+    /// the interior unknowns (their pivots are kept inverted, in `inv_pivot`).
     lower: Vec<f64>,
-    pivot: Vec<f64>,
+    /// Per-grid constants, so that integrating a series needs no division (the same grid
+    /// serves every contributor and coordinate): per interval k, h and the cubic rule's
+    /// weights; per interval, 1/h; per interior unknown, 1/pivot.
+    h: Vec<f64>,
+    weights: Vec<[f64; 6]>,
+    inv_h: Vec<f64>,
+    inv_pivot: Vec<f64>,
 }
 
 impl DoubleIntegrator {
@@ -65,11 +71,33 @@ impl DoubleIntegrator {
                 }
             }
         }
+        let h: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
+        // v += h/2 (a0 + a1) − h³/24 (M0 + M1);
+        // q += v h + h²/3 a0 + h²/6 a1 − h⁴/45 M0 − 7h⁴/360 M1
+        let weights = h
+            .iter()
+            .map(|&h| {
+                let (h2, h3, h4) = (h * h, h * h * h, h.powi(4));
+                [
+                    0.5 * h,
+                    h3 / 24.0,
+                    h2 / 3.0,
+                    h2 / 6.0,
+                    h4 / 45.0,
+                    7.0 * h4 / 360.0,
+                ]
+            })
+            .collect();
+        let inv_h = h.iter().map(|&h| 1.0 / h).collect();
+        let inv_pivot = pivot.iter().map(|&p| 1.0 / p).collect();
         DoubleIntegrator {
             rule,
             t: t.to_vec(),
             lower,
-            pivot,
+            h,
+            weights,
+            inv_h,
+            inv_pivot,
         }
     }
 
@@ -96,11 +124,12 @@ impl DoubleIntegrator {
             Integration::CubicSpline => {
                 // second derivatives M (natural: M_0 = M_{n-1} = 0), by forward elimination and
                 // back substitution on the factored system
+                let (h, w, ih) = (&self.h, &self.weights, &self.inv_h);
                 let mut m = vec![0.0; n];
                 let mut rhs = vec![0.0; n];
                 for i in 1..n - 1 {
-                    let (hl, hr) = (t[i] - t[i - 1], t[i + 1] - t[i]);
-                    let r = 6.0 * ((get(i + 1) - get(i)) / hr - (get(i) - get(i - 1)) / hl);
+                    let r =
+                        6.0 * ((get(i + 1) - get(i)) * ih[i] - (get(i) - get(i - 1)) * ih[i - 1]);
                     rhs[i] = if i == 1 {
                         r
                     } else {
@@ -108,16 +137,15 @@ impl DoubleIntegrator {
                     };
                 }
                 for i in (1..n - 1).rev() {
-                    let hr = t[i + 1] - t[i];
                     let next = if i + 1 < n - 1 { m[i + 1] } else { 0.0 };
-                    m[i] = (rhs[i] - hr * next) / self.pivot[i - 1];
+                    m[i] = (rhs[i] - h[i] * next) * self.inv_pivot[i - 1];
                 }
                 for k in 0..n - 1 {
-                    let h = t[k + 1] - t[k];
                     let (a0, a1) = (get(k), get(k + 1));
-                    v[k + 1] = v[k] + 0.5 * h * (a0 + a1) - h * h * h * (m[k] + m[k + 1]) / 24.0;
-                    q[k + 1] = q[k] + v[k] * h + h * h * (a0 / 3.0 + a1 / 6.0)
-                        - h.powi(4) * (m[k] / 45.0 + 7.0 * m[k + 1] / 360.0);
+                    let [half, c3, c2a, c2b, c4a, c4b] = w[k];
+                    v[k + 1] = v[k] + half * (a0 + a1) - c3 * (m[k] + m[k + 1]);
+                    q[k + 1] =
+                        q[k] + v[k] * h[k] + c2a * a0 + c2b * a1 - c4a * m[k] - c4b * m[k + 1];
                 }
             }
         }

@@ -19,11 +19,11 @@ use crate::commands::iaa::{
     IaaProblem, IaaRun, TrialInputs,
 };
 use crate::dynamics::{self, Data};
-use crate::trial::LoadSplines;
 use crate::error::{Error, InputError};
 use crate::geometry::PathScratch;
 use crate::io::storage::Storage;
 use crate::model::{Force, Model};
+use crate::trial::LoadSplines;
 
 /// How the interval is chosen.
 #[derive(Debug, Clone, PartialEq)]
