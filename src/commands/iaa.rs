@@ -158,9 +158,8 @@ fn apply_locks(model: &Model, kin: &mut Kinematics) {
 pub struct TrialInputs {
     pub model: Model,
     pub kinematics: Kinematics,
-    /// The external loads' channels (bodies, frames, columns), validated against the model.
-    /// Fitted only around the first kinematics time, so not for values: an analysis fits its
-    /// own span ([`problem_for_rows`]), which is where nearly all the fitting cost is saved
+    /// The external loads' channels (bodies, frames, columns), validated against the model;
+    /// not fitted, so not for values: an analysis fits its own span ([`problem_for_rows`]), which is where nearly all the fitting cost is saved
     /// when a lab sends a whole trial and asks for part of it.
     pub load_layout: LoadSplines,
     /// The measured loads as read (for events).
@@ -238,8 +237,7 @@ impl TrialInputs {
         processing: String,
     ) -> Result<TrialInputs, Error> {
         apply_locks(&model, &mut kinematics);
-        let t0 = kinematics.time[0];
-        let load_layout = LoadSplines::fit(&model, &external, Some([t0, t0]))?;
+        let load_layout = LoadSplines::layout(&model, &external)?;
         let settings = contact_settings(&model, &load_layout, options)?;
         let mut warnings: Vec<String> = model.warnings.clone();
         warnings.extend(kinematics.warnings.iter().cloned());

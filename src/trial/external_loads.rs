@@ -73,6 +73,23 @@ impl LoadSplines {
                 (lo, hi.max(lo))
             }
         };
+        Self::fit_rows(model, loads, i0, i1)
+    }
+
+    /// The channels only (bodies, frames, which columns), checked against the model, with
+    /// functions that hold the first sample: for the layout, not for values. No fitting.
+    pub fn layout(model: &Model, loads: &ExternalLoads) -> Result<LoadSplines, Error> {
+        Self::fit_rows(model, loads, 0, 0)
+    }
+
+    /// Splines of the data rows `i0..=i1`.
+    fn fit_rows(
+        model: &Model,
+        loads: &ExternalLoads,
+        i0: usize,
+        i1: usize,
+    ) -> Result<LoadSplines, Error> {
+        let all = &loads.data.time;
         let time = &all[i0..=i1];
         let body = |name: &str, what: &str, force: &str| -> Result<usize, Error> {
             let n = name.rsplit('/').next().unwrap_or(name);
