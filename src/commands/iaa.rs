@@ -291,20 +291,12 @@ pub fn problem_sharing_loads(
             .into());
         }
     }
-    // Fit the load splines on the analysed rows only when that saves much work.
+    // The load splines of the analysed rows' span (plus a margin of samples; equal to the
+    // whole-file fit there to rounding), or those of a problem on the same rows.
     let span = [times[0], times[times.len() - 1]];
-    let kin_span = time_span(kin);
-    let refit = (span[1] - span[0]) < 0.5 * (kin_span[1] - kin_span[0]);
-    let shared = fitted.filter(|p| p.rows == rows);
-    let loads = if let Some(p) = shared {
-        std::borrow::Cow::Borrowed(&p.loads)
-    } else {
-        let window = if refit { span } else { kin_span };
-        std::borrow::Cow::Owned(LoadSplines::fit(
-            &inputs.model,
-            &inputs.external,
-            Some(window),
-        )?)
+    let loads = match fitted.filter(|p| p.rows == rows) {
+        Some(p) => p.loads.clone(),
+        None => LoadSplines::fit(&inputs.model, &inputs.external, Some(span))?,
     };
     let mut warnings = inputs.warnings.clone();
     let mut model = inputs.model.clone();
@@ -331,7 +323,7 @@ pub fn problem_sharing_loads(
         model,
         kinematics: kin.clone(),
         forces: actuator_forces,
-        loads: loads.into_owned(),
+        loads,
         settings: inputs.settings.clone(),
         rows,
         joint_moments,
@@ -344,11 +336,6 @@ pub fn problem_sharing_loads(
             .collect();
     }
     Ok(problem)
-}
-
-/// [first, last] time of the kinematics.
-fn time_span(k: &Kinematics) -> [f64; 2] {
-    [k.time[0], k.time[k.n_frames() - 1]]
 }
 
 fn loads_source(inputs: &TrialInputs) -> String {

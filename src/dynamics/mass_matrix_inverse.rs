@@ -11,7 +11,7 @@
 use nalgebra::DMatrix;
 
 use crate::dynamics::data::Data;
-use crate::dynamics::dense::axpy;
+use crate::dynamics::dense::{axpy, dot};
 use crate::dynamics::spd::NotPositiveDefinite;
 
 /// Writes M⁻¹ of `data.mass_matrix` into `out` (n × n). A pivot L(k,k)² ≤
@@ -100,18 +100,7 @@ pub fn mass_matrix_inverse(
         for r in 0..=c {
             let len = common[r * n + c];
             let xr = &x[r * n..(r + 1) * n];
-            // Short (≤ the chain depth): two interleaved partial sums beat the general kernel.
-            let (mut s0, mut s1) = (0.0, 0.0);
-            let mut p = 0;
-            while p + 1 < len {
-                s0 += xr[p] * xc[p];
-                s1 += xr[p + 1] * xc[p + 1];
-                p += 2;
-            }
-            if p < len {
-                s0 += xr[p] * xc[p];
-            }
-            let v = s0 + s1;
+            let v = dot(&xr[..len], &xc[..len]);
             o[c * n + r] = v;
             o[r * n + c] = v;
         }

@@ -184,25 +184,27 @@ async fn analysis(
     };
     let bytes = read_body(&state, &headers, body).await?;
     let panic = test_panic(&state, &headers);
-    let st = state.clone();
-    let out = if multipart {
-        let parts = read_parts(&headers, bytes).await?;
-        on_pool(&state, move || {
-            if panic {
-                panic!("test panic");
-            }
-            Ok(serde_json::to_vec(&from_parts(&st, parts)?).unwrap_or_default())
-        })
-        .await?
+    enum Input {
+        Json(Bytes),
+        Files(Parts),
+    }
+    let input = if multipart {
+        Input::Files(read_parts(&headers, bytes).await?)
     } else {
-        on_pool(&state, move || {
-            if panic {
-                panic!("test panic");
-            }
-            Ok(serde_json::to_vec(&from_json(&st, &bytes)?).unwrap_or_default())
-        })
-        .await?
+        Input::Json(bytes)
     };
+    let st = state.clone();
+    let out = on_pool(&state, move || {
+        if panic {
+            panic!("test panic");
+        }
+        let doc = match input {
+            Input::Files(parts) => from_parts(&st, parts)?,
+            Input::Json(bytes) => from_json(&st, &bytes)?,
+        };
+        Ok(serde_json::to_vec(&doc).unwrap_or_default())
+    })
+    .await?;
     Ok(json_bytes(StatusCode::OK, out))
 }
 
