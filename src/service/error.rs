@@ -438,29 +438,33 @@ pub fn pointer_of(path: &serde_path_to_error::Path) -> String {
 /// Parses a JSON body into `T`: syntax errors are 400 `invalid-json`, shape errors 422
 /// `invalid-field` with the JSON pointer of the offending field.
 pub fn parse_json<T: serde::de::DeserializeOwned>(body: &[u8]) -> Result<T, ApiError> {
-    // Syntax first (a cheap pass that builds nothing): a broken body is 400 whatever its shape.
-    if let Err(e) = serde_json::from_slice::<serde_json::Value>(body) {
-        return Err(ApiError::InvalidJson {
+    // The typed pass alone on a good body (building a `Value` first cost as much as the typed
+    // pass itself on an 800 kB trial). Only when it fails is the body read as a plain JSON
+    // value, to tell a broken body (400, whatever its shape) from a wrong shape (422).
+    let mut de = serde_json::Deserializer::from_slice(body);
+    let typed: Result<T, _> = serde_path_to_error::deserialize(&mut de);
+    let shape_error = match typed {
+        Ok(v) => match de.end() {
+            Ok(()) => return Ok(v),
+            Err(e) => ApiError::InvalidJson {
+                detail: format!("trailing characters after the JSON value: {e}"),
+                line: e.line(),
+                column: e.column(),
+            },
+        },
+        Err(e) => json_error(e),
+    };
+    match serde_json::from_slice::<serde_json::Value>(body) {
+        Err(e) => Err(ApiError::InvalidJson {
             detail: e.to_string(),
             line: e.line(),
             column: e.column(),
-        });
+        }),
+        Ok(_) => Err(shape_error),
     }
-    let mut de = serde_json::Deserializer::from_slice(body);
-    let result: Result<T, _> = serde_path_to_error::deserialize(&mut de);
-    let value = match result {
-        Ok(v) => v,
-        Err(e) => return Err(json_error(e)),
-    };
-    de.end().map_err(|e| ApiError::InvalidJson {
-        detail: format!("trailing characters after the JSON value: {e}"),
-        line: e.line(),
-        column: e.column(),
-    })?;
-    Ok(value)
 }
 
-/// An error of the typed pass: the body is well-formed JSON (checked first), so every error
+/// An error of the typed pass on a body that is well-formed JSON (checked after), so every error
 /// here is about its shape (serde_json classifies a wrong type for an enum as a syntax error).
 fn json_error(e: serde_path_to_error::Error<serde_json::Error>) -> ApiError {
     let pointer = pointer_of(e.path());
