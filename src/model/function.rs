@@ -490,6 +490,74 @@ impl GcvSpline {
         x: Vec<f64>,
         y: Vec<f64>,
     ) -> Result<GcvSpline, ModelError> {
+        let mut fitted = Self::fit_columns(half_order, error_variance, &x, &[&y]);
+        fitted.pop().expect("one column")
+    }
+
+    /// One spline per column of `ys` on the same knots `x`, each bit for bit what
+    /// [`GcvSpline::new`] fits alone; the work that depends on the knots only, and the first
+    /// phase of the smoothing-parameter search, are shared (see `gcvspl::fit_columns`).
+    pub fn fit_columns(
+        half_order: usize,
+        error_variance: f64,
+        x: &[f64],
+        ys: &[&[f64]],
+    ) -> Vec<Result<GcvSpline, ModelError>> {
+        let checked: Vec<Result<(), ModelError>> = ys
+            .iter()
+            .map(|y| Self::check(half_order, error_variance, x, y))
+            .collect();
+        // All-zero data (the swing foot's GRF columns) fit to all-zero coefficients whatever
+        // the smoothing parameter: every operation of the band solve acts on zeros. The
+        // search is skipped: bit-identical where it ends, and the exact answer where it would
+        // not (on long all-zero columns it exhausts its step limit; see the tests).
+        let searched: Vec<usize> = (0..ys.len())
+            .filter(|&j| checked[j].is_ok() && ys[j].iter().any(|&v| v != 0.0))
+            .collect();
+        let (md, val) = if error_variance < 0.0 {
+            (2, 0.0)
+        } else {
+            (3, error_variance)
+        };
+        let mut fitted = if searched.is_empty() {
+            Vec::new()
+        } else {
+            let cols: Vec<&[f64]> = searched.iter().map(|&j| ys[j]).collect();
+            gcvspl::fit_columns(half_order, x, &cols, md, val)
+        }
+        .into_iter();
+        let mut next_searched = searched.iter().peekable();
+        checked
+            .into_iter()
+            .enumerate()
+            .map(|(j, ok)| {
+                ok?;
+                let coefficients = if next_searched.next_if_eq(&&j).is_some() {
+                    fitted.next().flatten().ok_or_else(|| {
+                        invalid("GCVSpline: the smoothing-parameter search did not converge")
+                    })?
+                } else {
+                    vec![0.0; x.len()]
+                };
+                Ok(GcvSpline {
+                    half_order,
+                    error_variance,
+                    x: x.to_vec(),
+                    y: ys[j].to_vec(),
+                    coefficients,
+                })
+            })
+            .collect()
+    }
+
+    /// What a fit needs of its inputs: a supported half-order, a finite error variance and at
+    /// least `2*half_order` finite points with x strictly increasing.
+    fn check(
+        half_order: usize,
+        error_variance: f64,
+        x: &[f64],
+        y: &[f64],
+    ) -> Result<(), ModelError> {
         if half_order < 1 {
             return Err(invalid(
                 "GCVSpline: half_order must be at least 1 (degree = 2*half_order - 1)",
@@ -511,30 +579,7 @@ impl GcvSpline {
                 x.len()
             )));
         }
-        check_xy("GCVSpline", &x, &y, min)?;
-        let (md, val) = if error_variance < 0.0 {
-            (2, 0.0)
-        } else {
-            (3, error_variance)
-        };
-        // All-zero data (the swing foot's GRF columns) fit to all-zero coefficients whatever
-        // the smoothing parameter: every operation of the band solve acts on zeros. The
-        // search is skipped: bit-identical where it ends, and the exact answer where it would
-        // not (on long all-zero columns it exhausts its step limit; see the tests).
-        let coefficients = if y.iter().all(|&v| v == 0.0) {
-            vec![0.0; y.len()]
-        } else {
-            gcvspl::fit(half_order, &x, &y, md, val).ok_or_else(|| {
-                invalid("GCVSpline: the smoothing-parameter search did not converge")
-            })?
-        };
-        Ok(GcvSpline {
-            half_order,
-            error_variance,
-            x,
-            y,
-            coefficients,
-        })
+        check_xy("GCVSpline", x, y, min)
     }
 
     pub fn half_order(&self) -> usize {
@@ -1018,30 +1063,120 @@ mod gcvspl {
         dt
     }
 
-    struct Work<'a> {
+    /// What every column fitted on the same knots shares: BASIS's `b`, PREP's `we` and the
+    /// ratio `el` of their mean magnitudes (unit weights).
+    struct Knots {
         m: usize,
         n: usize,
-        x: &'a [f64],
-        y: &'a [f64],
         wx: Vec<f64>,
         wy: f64,
-        md: i32,
-        val: f64,
         el: f64,
         b: Band,
         we: Band,
+    }
+
+    impl Knots {
+        fn new(half_order: usize, x: &[f64]) -> Knots {
+            let (m, n) = (half_order as isize, x.len() as isize);
+            let nu = x.len();
+            let wx = vec![1.0; nu];
+            let mut b = Band::new(1 - m, m - 1, nu);
+            let mut we = Band::new(-m, m, nu);
+            let bl = basis(m, n, x, &mut b);
+            let el = prep(m, n, x, &wx, &mut we);
+            Knots {
+                m: half_order,
+                n: nu,
+                wx,
+                wy: 1.0,
+                el: el / bl,
+                b,
+                we,
+            }
+        }
+
+        /// SPLC's scaled smoothing parameter `dp` for `p`, kept within 1e-15 and 1e15 of
+        /// `1/el`, and the `p` it reports (`stat[4]`: 0 or the upper bound when clamped).
+        #[inline(always)]
+        fn smoothing(&self, p: f64) -> (f64, f64) {
+            const EPS: f64 = 1e-15;
+            let el = self.el;
+            let (mut dp, mut stat4) = (p, p);
+            let pel = p * el;
+            if pel < EPS {
+                dp = EPS / el;
+                stat4 = 0.0;
+            }
+            if pel * EPS > 1.0 {
+                dp = 1.0 / (el * EPS);
+                stat4 = dp;
+            }
+            (dp, stat4)
+        }
+    }
+
+    /// The end of SPLC: its statistics from the trace `dd` of `b * e^-1`, the scaled
+    /// parameter `dp` and the residual sum `esn`; returns the criterion of mode `md`.
+    #[inline(always)]
+    fn criterion(
+        stat: &mut [f64; 7],
+        md: i32,
+        val: f64,
+        n: usize,
+        dd: f64,
+        dp: f64,
+        esn: f64,
+    ) -> f64 {
+        stat[3] = dd * dp;
+        let trn = stat[3] / n as f64;
+        let esn = esn / n as f64; // n * k with k = 1 column
+        stat[6] = esn / trn;
+        stat[1] = stat[6] / trn;
+        stat[2] = esn;
+        if md.abs() != 3 {
+            stat[5] = stat[6] - esn;
+            match md.abs() {
+                1 => 0.0,
+                2 => stat[1],
+                _ => (stat[3] - val).abs(),
+            }
+        } else {
+            stat[5] = esn - val * (trn * 2.0 - 1.0);
+            stat[5]
+        }
+    }
+
+    /// SPLC for one column.
+    struct Work<'a> {
+        k: &'a Knots,
+        y: &'a [f64],
+        md: i32,
+        val: f64,
         bwe: Band,
         c: Vec<f64>,
         /// stat[1..=6] of the Fortran (index 0 unused).
         stat: [f64; 7],
     }
 
-    impl Work<'_> {
+    impl<'a> Work<'a> {
+        fn new(k: &'a Knots, y: &'a [f64], md: i32, val: f64) -> Work<'a> {
+            let m = k.m as isize;
+            Work {
+                k,
+                y,
+                md,
+                val,
+                bwe: Band::new(-m, m, k.n),
+                c: vec![0.0; k.n],
+                stat: [0.0; 7],
+            }
+        }
+
         /// SPLC: fits for smoothing parameter `p`; returns the criterion of mode `md`.
         fn splc(&mut self, p: f64) -> f64 {
             // The same code, compiled with `m` a constant for the usual half-orders (2 for
             // cubic splines) so that the band loops unroll.
-            match self.m {
+            match self.k.m {
                 1 => self.splc_m(1, p),
                 2 => self.splc_m(2, p),
                 3 => self.splc_m(3, p),
@@ -1049,7 +1184,7 @@ mod gcvspl {
             }
         }
 
-        /// SPLC for half-order `m` (== `self.m`).
+        /// SPLC for half-order `m` (== `self.k.m`).
         ///
         /// The Fortran fills `e = b + dp*we`, then runs BANDET, BANSOL (forward, then
         /// backward), TRINV (a backward sweep, then the trace) and the residual sum one after
@@ -1069,21 +1204,11 @@ mod gcvspl {
         /// step to step in a register (`l1`, `c1`, `d1`; see `bandet_col`).
         #[inline(always)]
         fn splc_m(&mut self, m: usize, p: f64) -> f64 {
-            const EPS: f64 = 1e-15;
-            let n = self.n;
-            let el = self.el;
-            let mut dp = p;
-            self.stat[4] = p;
-            let pel = p * el;
-            if pel < EPS {
-                dp = EPS / el;
-                self.stat[4] = 0.0;
-            }
-            if pel * EPS > 1.0 {
-                dp = 1.0 / (el * EPS);
-                self.stat[4] = dp;
-            }
-            let (b, we, y) = (&self.b.v[..], &self.we.v[..], self.y);
+            let k = self.k;
+            let n = k.n;
+            let (dp, stat4) = k.smoothing(p);
+            self.stat[4] = stat4;
+            let (b, we, y) = (&k.b.v[..], &k.we.v[..], self.y);
             let (e, c) = (&mut self.bwe.v[..], &mut self.c[..]);
 
             // BANDET, with BANSOL's forward steps (`l1` = e(-1, i), `c1` = c(i-1)).
@@ -1130,7 +1255,7 @@ mod gcvspl {
             }
 
             // TRINV's trace, with the residual sum.
-            let (wx, wy) = (&self.wx[..], self.wy);
+            let (wx, wy) = (&k.wx[..], k.wy);
             let mut dd = 0.0;
             let mut esn = 0.0;
             let m1 = m - 1;
@@ -1149,30 +1274,179 @@ mod gcvspl {
                 let dt = resid(b, c, y, m, i, m1.min(i), m1.min(n - 1 - i));
                 esn += dt * dt * wx[i] * wy;
             }
-            self.stat[3] = dd * dp;
-            let trn = self.stat[3] / n as f64;
-            esn /= n as f64; // n * k with k = 1 column
-
-            self.stat[6] = esn / trn;
-            self.stat[1] = self.stat[6] / trn;
-            self.stat[2] = esn;
-            if self.md.abs() != 3 {
-                self.stat[5] = self.stat[6] - esn;
-                match self.md.abs() {
-                    1 => 0.0,
-                    2 => self.stat[1],
-                    _ => (self.stat[3] - self.val).abs(),
-                }
-            } else {
-                self.stat[5] = esn - self.val * (trn * 2.0 - 1.0);
-                self.stat[5]
-            }
+            criterion(&mut self.stat, self.md, self.val, n, dd, dp, esn)
         }
     }
+
+    /// SPLC for many columns on the same knots at the same smoothing parameter: the band
+    /// matrix `e = b + dp*we`, its decomposition (BANDET) and the trace of its inverse
+    /// (TRINV) depend on the knots and `dp` only, so they are computed once for all columns;
+    /// each column has its own solution (BANSOL) and residual sum. The columns are
+    /// interleaved (`c[i*lanes + k]` is row `i` of column `k`), so that each step of the
+    /// solution's dependency chain (a division by a pivot per row) runs for every column at
+    /// once. Every value is computed by SPLC's operations in SPLC's order.
+    struct Batch {
+        lanes: usize,
+        /// The columns' data, interleaved.
+        y: Vec<f64>,
+        /// Their solutions at the last smoothing parameter, interleaved.
+        c: Vec<f64>,
+        /// Their residual sums (not yet divided by `n`).
+        esn: Vec<f64>,
+        e: Band,
+    }
+
+    impl Batch {
+        fn new(k: &Knots, ys: &[&[f64]]) -> Batch {
+            let lanes = ys.len();
+            let mut y = vec![0.0; k.n * lanes];
+            for (j, col) in ys.iter().enumerate() {
+                for (i, v) in col.iter().enumerate() {
+                    y[i * lanes + j] = *v;
+                }
+            }
+            let m = k.m as isize;
+            Batch {
+                lanes,
+                y,
+                c: vec![0.0; k.n * lanes],
+                esn: vec![0.0; lanes],
+                e: Band::new(-m, m, k.n),
+            }
+        }
+
+        /// Column `j`'s solution.
+        fn column(&self, j: usize) -> Vec<f64> {
+            self.c.iter().skip(j).step_by(self.lanes).copied().collect()
+        }
+
+        /// SPLC at `p` for every column: fills `c` and `esn`; returns `dp`, `stat[4]` and
+        /// the trace `dd`.
+        fn splc(&mut self, k: &Knots, p: f64) -> (f64, f64, f64) {
+            match k.m {
+                1 => self.splc_m(k, 1, p),
+                2 => self.splc_m(k, 2, p),
+                3 => self.splc_m(k, 3, p),
+                m => self.splc_m(k, m, p),
+            }
+        }
+
+        #[inline(always)]
+        fn splc_m(&mut self, k: &Knots, m: usize, p: f64) -> (f64, f64, f64) {
+            let n = k.n;
+            let lanes = self.lanes;
+            let (dp, stat4) = k.smoothing(p);
+            let (b, we) = (&k.b.v[..], &k.we.v[..]);
+            let e = &mut self.e.v[..];
+            let r = 2 * m + 1;
+
+            // Fill and BANDET, as in `Work::splc_m`.
+            let (ia, ib) = interior(m, n);
+            let mut l1 = 0.0;
+            for j in 0..m.min(n) {
+                fill_col(e, b, we, m, j, dp);
+            }
+            for i in 0..ia {
+                if i + m < n {
+                    fill_col(e, b, we, m, i + m, dp);
+                }
+                l1 = bandet_col(e, m, i, i, m.min(n - 1 - i), l1);
+            }
+            for i in ia..ib {
+                fill_col(e, b, we, m, i + m, dp);
+                l1 = bandet_col(e, m, i, m, m, l1);
+            }
+            for i in ib..n {
+                l1 = bandet_col(e, m, i, m.min(i), n - 1 - i, l1);
+            }
+
+            // BANSOL forward (`bansol_fwd`): c(i) = y(i) - e(-1,i) c(i-1) - e(-2,i) c(i-2) ...
+            let c = &mut self.c[..];
+            for i in 0..n {
+                let ci = i * r + m;
+                let (done, rest) = c.split_at_mut(i * lanes);
+                let row = &mut rest[..lanes];
+                row.copy_from_slice(&self.y[i * lanes..(i + 1) * lanes]);
+                for l in 1..m.min(i) + 1 {
+                    let el = e[ci - l];
+                    let prev = &done[(i - l) * lanes..(i - l + 1) * lanes];
+                    for (d, cp) in row.iter_mut().zip(prev) {
+                        *d -= el * *cp;
+                    }
+                }
+            }
+            // BANSOL backward (`bansol_bwd`): c(i) = (c(i) - e(1,i) c(i+1) - ...) / e(0,i).
+            for i in (0..n).rev() {
+                let ci = i * r + m;
+                let (head, after) = c.split_at_mut((i + 1) * lanes);
+                let row = &mut head[i * lanes..];
+                for l in 1..m.min(n - 1 - i) + 1 {
+                    let el = e[ci + l];
+                    let next = &after[(l - 1) * lanes..l * lanes];
+                    for (d, cn) in row.iter_mut().zip(next) {
+                        *d -= el * *cn;
+                    }
+                }
+                let pivot = e[ci];
+                for d in row.iter_mut() {
+                    *d /= pivot;
+                }
+            }
+
+            // TRINV's backward sweep, then its trace (as in `Work::splc_m`).
+            let mut un = [0.0; super::MAX_GCV_HALF_ORDER + 1];
+            let mut ln = [0.0; super::MAX_GCV_HALF_ORDER + 1];
+            let cn = (n - 1) * r + m;
+            let mut d1 = 1.0 / e[cn];
+            e[cn] = d1;
+            let nm = n.saturating_sub(m);
+            for i in (nm..n - 1).rev() {
+                d1 = trinv_col(e, &mut un, &mut ln, m, i, n - 1 - i, d1);
+            }
+            for i in (0..nm).rev() {
+                d1 = trinv_col(e, &mut un, &mut ln, m, i, m, d1);
+            }
+            let mut dd = 0.0;
+            for i in 0..n {
+                trace_col(we, e, m, i, m.min(i), m.min(n - 1 - i), &mut dd);
+            }
+
+            // The residual sums (`resid`): -y(i) + sum_l b(l,i) c(i+l), l = -mn..=mp.
+            let (wx, wy) = (&k.wx[..], k.wy);
+            let m1 = m - 1;
+            let mut dt = vec![0.0; lanes];
+            self.esn.fill(0.0);
+            for i in 0..n {
+                let (mn, mp) = (m1.min(i), m1.min(n - 1 - i));
+                let cb = i * (2 * m - 1) + m1;
+                for (d, yv) in dt.iter_mut().zip(&self.y[i * lanes..(i + 1) * lanes]) {
+                    *d = -*yv;
+                }
+                for t in 0..mn + mp + 1 {
+                    let bv = b[cb - mn + t];
+                    let row = i - mn + t;
+                    for (d, cv) in dt.iter_mut().zip(&c[row * lanes..(row + 1) * lanes]) {
+                        *d += bv * *cv;
+                    }
+                }
+                for (s, d) in self.esn.iter_mut().zip(&dt) {
+                    *s += *d * *d * wx[i] * wy;
+                }
+            }
+            (dp, stat4, dd)
+        }
+    }
+
+    /// The search's constants.
+    const GOLDEN: f64 = 1.618033983;
+    const MAX_STEPS: usize = 10_000;
+    // The C source writes 999999999999999.88; this is the same double.
+    const P_HUGE: f64 = 999_999_999_999_999.9;
 
     /// GCVSPL for one column, unit weights, modes 1..4 (`md > 0`). Returns the spline
     /// coefficients, or None if the parameter search does not terminate in a sane number of
     /// steps (the Fortran would loop forever).
+    #[cfg(test)]
     pub(super) fn fit(
         half_order: usize,
         x: &[f64],
@@ -1180,70 +1454,140 @@ mod gcvspl {
         md: i32,
         val: f64,
     ) -> Option<Vec<f64>> {
-        const GOLDEN: f64 = 1.618033983;
-        const MAX_STEPS: usize = 10_000;
-        // The C source writes 999999999999999.88; this is the same double.
-        const P_HUGE: f64 = 999_999_999_999_999.9;
-        let m = half_order as isize;
-        let n = x.len() as isize;
-        let nu = x.len();
-        let mut w = Work {
-            m: half_order,
-            n: nu,
-            x,
-            y,
-            wx: vec![1.0; nu],
-            wy: 1.0,
-            md,
-            val,
-            el: 0.0,
-            b: Band::new(1 - m, m - 1, nu),
-            we: Band::new(-m, m, nu),
-            bwe: Band::new(-m, m, nu),
-            c: vec![0.0; nu],
-            stat: [0.0; 7],
-        };
-        let bl = basis(m, n, w.x, &mut w.b);
-        let el = prep(m, n, w.x, &w.wx, &mut w.we);
-        w.el = el / bl;
+        fit_columns(half_order, x, &[y], md, val).pop().flatten()
+    }
 
-        let mut r1;
-        let mut r2;
+    /// GCVSPL for each of the columns `ys` on the knots `x` (each as `fit` alone would give
+    /// it, bit for bit).
+    ///
+    /// Woltring's search starts every column at the same smoothing parameter and halves it
+    /// while the criterion decreases (label 40 of the Fortran), which for interpolating
+    /// splines (`md = 3`, `val = 0`, OpenSim's ExternalForce) is the whole search: the
+    /// columns run that phase together, one [`Batch`] step per parameter. A column whose
+    /// criterion turns up leaves the batch and goes on alone from label 50.
+    pub(super) fn fit_columns(
+        half_order: usize,
+        x: &[f64],
+        ys: &[&[f64]],
+        md: i32,
+        val: f64,
+    ) -> Vec<Option<Vec<f64>>> {
+        let k = Knots::new(half_order, x);
+        let mut out: Vec<Option<Vec<f64>>> = vec![None; ys.len()];
+        if ys.is_empty() {
+            return out;
+        }
+        let mut stat = [0.0; 7];
+        if md.abs() == 1 {
+            // L100 at p = val.
+            let mut batch = Batch::new(&k, ys);
+            batch.splc(&k, val);
+            for (j, o) in out.iter_mut().enumerate() {
+                *o = Some(batch.column(j));
+            }
+            return out;
+        }
+        // The columns still halving p, with their criterion at the previous parameter.
+        let mut active: Vec<usize> = (0..ys.len()).collect();
+        let mut batch = Batch::new(&k, ys);
+        let mut r1 = 1.0 / k.el;
+        let mut r2 = r1 * 2.0;
+        let (dp, _, dd) = batch.splc(&k, r2);
+        let mut gf2: Vec<f64> = (0..active.len())
+            .map(|j| criterion(&mut stat, md, val, k.n, dd, dp, batch.esn[j]))
+            .collect();
+        let mut steps = 0usize;
+        // L40: decrease p while the criterion decreases.
+        while !active.is_empty() {
+            steps += 1;
+            if steps > MAX_STEPS {
+                return out; // the active columns stay None
+            }
+            let (dp, stat4, dd) = batch.splc(&k, r1);
+            let mut stay = Vec::with_capacity(active.len());
+            let mut stay_gf = Vec::with_capacity(active.len());
+            for (j, &col) in active.iter().enumerate() {
+                let gf1 = criterion(&mut stat, md, val, k.n, dd, dp, batch.esn[j]);
+                if gf1 > gf2[j] {
+                    let mut w = Work::new(&k, ys[col], md, val);
+                    out[col] = search_from_l50(&mut w, r1, r2, gf2[j], steps);
+                } else if stat4 <= 0.0 {
+                    // L100 would refit at this same r1: the solution is this step's.
+                    out[col] = Some(batch.column(j));
+                } else {
+                    stay.push(col);
+                    stay_gf.push(gf1);
+                }
+            }
+            if stay.len() != active.len() && !stay.is_empty() {
+                let cols: Vec<&[f64]> = stay.iter().map(|&c| ys[c]).collect();
+                batch = Batch::new(&k, &cols);
+            }
+            active = stay;
+            gf2 = stay_gf;
+            r2 = r1;
+            r1 /= 2.0;
+        }
+        out
+    }
+
+    /// The whole search for one column with `Work::splc` only (the Fortran's order of calls,
+    /// label 40 included): the reference that `fit_columns` is tested against.
+    #[cfg(test)]
+    pub(super) fn fit_alone(
+        half_order: usize,
+        x: &[f64],
+        y: &[f64],
+        md: i32,
+        val: f64,
+    ) -> Option<Vec<f64>> {
+        let k = Knots::new(half_order, x);
+        let mut w = Work::new(&k, y, md, val);
+        if md.abs() == 1 {
+            w.splc(val);
+            return Some(w.c);
+        }
+        let mut r1 = 1.0 / k.el;
+        let mut r2 = r1 * 2.0;
+        let mut gf2 = w.splc(r2);
+        let mut steps = 0;
+        loop {
+            steps += 1;
+            if steps > MAX_STEPS {
+                return None;
+            }
+            let gf1 = w.splc(r1);
+            if gf1 > gf2 {
+                return search_from_l50(&mut w, r1, r2, gf2, steps);
+            }
+            if w.stat[4] <= 0.0 {
+                w.splc(r1);
+                return Some(w.c);
+            }
+            r2 = r1;
+            gf2 = gf1;
+            r1 /= 2.0;
+        }
+    }
+
+    /// The rest of the search for one column, from label 50 (the criterion rose at `r1`
+    /// after falling down to `gf2` at `r2`), with `steps` steps already taken.
+    fn search_from_l50(
+        w: &mut Work,
+        mut r1: f64,
+        mut r2: f64,
+        mut gf2: f64,
+        mut steps: usize,
+    ) -> Option<Vec<f64>> {
         let mut r3;
         let mut r4;
-        let mut gf2;
         let mut gf3;
         let mut gf4;
-        let mut steps = 0usize;
         let mut tick = || {
             steps += 1;
             steps <= MAX_STEPS
         };
-
         'l100: {
-            if md.abs() == 1 {
-                r1 = val;
-                break 'l100;
-            }
-            r1 = 1.0 / w.el;
-            r2 = r1 * 2.0;
-            gf2 = w.splc(r2);
-            // L40: decrease p while the criterion decreases.
-            loop {
-                if !tick() {
-                    return None;
-                }
-                let gf1 = w.splc(r1);
-                if gf1 > gf2 {
-                    break;
-                }
-                if w.stat[4] <= 0.0 {
-                    break 'l100;
-                }
-                r2 = r1;
-                gf2 = gf1;
-                r1 /= 2.0;
-            }
             // L50/L60: increase p while the criterion decreases.
             r3 = r2 * 2.0;
             loop {
@@ -1301,7 +1645,7 @@ mod gcvspl {
         }
         // L100
         w.splc(r1);
-        Some(w.c)
+        Some(std::mem::take(&mut w.c))
     }
 
     /// Largest buffer `splder` needs (2 * MAX_GCV_HALF_ORDER, plus the unused index 0).
@@ -1852,6 +2196,78 @@ mod tests {
         }
         assert!(searched > 0, "the comparison with the search ran");
         println!("all-zero fits: {searched} searched, {gave_up} gave up");
+    }
+
+    #[test]
+    fn columns_fitted_together_equal_each_fitted_alone_bit_for_bit() {
+        // GRF-like columns (smooth, a contact step, noise, a constant, a tiny signal) on
+        // regular and irregular knots, for every mode: interpolating (md 3, val 0: the whole
+        // search in the shared phase), known variances and GCV (columns leave the batch at
+        // different steps and finish alone).
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut noise = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let (mut compared, mut smoothed) = (0, 0);
+        for m in 1..=4usize {
+            for n in [2 * m, 9, 61, 337] {
+                if n < 2 * m {
+                    continue;
+                }
+                let regular: Vec<f64> = (0..n).map(|i| 0.83 + i as f64 / 600.0).collect();
+                let mut irregular = vec![0.1];
+                for i in 1..n {
+                    irregular.push(irregular[i - 1] + 0.002 + 0.001 * (noise() + 0.5));
+                }
+                for x in [&regular, &irregular] {
+                    let cols: Vec<Vec<f64>> = vec![
+                        x.iter().map(|t| 700.0 * (7.0 * t).sin()).collect(),
+                        x.iter()
+                            .map(|t| {
+                                if *t < x[n / 2] {
+                                    0.0
+                                } else {
+                                    650.0 + 40.0 * noise()
+                                }
+                            })
+                            .collect(),
+                        x.iter().map(|t| 0.2 * t + 0.01 * noise()).collect(),
+                        vec![1.5; n],
+                        x.iter().map(|t| 1e-9 * (3.0 * t).cos()).collect(),
+                    ];
+                    let ys: Vec<&[f64]> = cols.iter().map(|c| c.as_slice()).collect();
+                    for (md, val) in [(3, 0.0), (3, 1e-4), (3, 25.0), (2, 0.0), (1, 1e-3)] {
+                        let together = super::gcvspl::fit_columns(m, x, &ys, md, val);
+                        for (j, y) in ys.iter().enumerate() {
+                            let alone = super::gcvspl::fit_alone(m, x, y, md, val);
+                            let bits = |c: &Option<Vec<f64>>| {
+                                c.as_ref()
+                                    .map(|c| c.iter().map(|v| v.to_bits()).collect::<Vec<_>>())
+                            };
+                            assert_eq!(
+                                bits(&together[j]),
+                                bits(&alone),
+                                "m {m}, n {n}, md {md}, val {val}, column {j}"
+                            );
+                            compared += 1;
+                        }
+                        if md == 2 && n > 60 {
+                            // The GCV fit of the noisy column is not the interpolant: it left
+                            // the shared phase and finished alone.
+                            let interp = super::gcvspl::fit_alone(m, x, ys[2], 3, 0.0);
+                            if together[2] != interp {
+                                smoothed += 1;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        assert!(smoothed >= 4, "GCV columns that left the batch: {smoothed}");
+        println!("{compared} columns compared, {smoothed} GCV fits that left the batch");
     }
 
     use super::*;

@@ -7,6 +7,7 @@ use nalgebra::Vector3;
 use crate::dynamics::Data;
 use crate::error::{Error, InputError};
 use crate::io::external_loads::ExternalLoads;
+use crate::model::function::GcvSpline;
 use crate::model::{Function, Model};
 
 /// One external force, resolved against the model.
@@ -103,30 +104,42 @@ impl LoadSplines {
                 .into()
             })
         };
+        // Every data column of every force, fitted together (they share the time knots).
+        let columns: Vec<[Option<[usize; 3]>; 3]> = (0..loads.forces.len())
+            .map(|i| {
+                let c = loads.columns(i);
+                [c.force, c.point, c.torque]
+            })
+            .collect();
+        let wanted: Vec<usize> = columns.iter().flatten().flatten().flatten().copied().collect();
+        let data: Vec<&[f64]> = wanted
+            .iter()
+            .map(|&k| &loads.data.column_at(k)[i0..=i1])
+            .collect();
+        let mut fitted = column_functions(time, &data).into_iter().zip(&wanted);
+        let mut next = |c: Option<[usize; 3]>| -> Result<Option<[Function; 3]>, Error> {
+            let Some(_) = c else { return Ok(None) };
+            let mut f = Vec::with_capacity(3);
+            for _ in 0..3 {
+                let (function, &k) = fitted.next().expect("one function per wanted column");
+                f.push(function.map_err(|e| {
+                    Error::from(
+                        InputError::new(
+                            "external-loads-data",
+                            format!(
+                                "cannot interpolate column '{}': {e}",
+                                loads.data.labels[k]
+                            ),
+                        )
+                        .at(loads.data.source.clone()),
+                    )
+                })?);
+            }
+            Ok(Some(f.try_into().expect("three")))
+        };
         let mut channels = Vec::new();
-        for (i, spec) in loads.forces.iter().enumerate() {
-            let cols = loads.columns(i);
-            let fit = |c: Option<[usize; 3]>| -> Result<Option<[Function; 3]>, Error> {
-                let Some(c) = c else { return Ok(None) };
-                let mut f = Vec::with_capacity(3);
-                for k in c {
-                    f.push(
-                        column_function(time, &loads.data.column_at(k)[i0..=i1]).map_err(|e| {
-                            Error::from(
-                                InputError::new(
-                                    "external-loads-data",
-                                    format!(
-                                        "cannot interpolate column '{}': {e}",
-                                        loads.data.labels[k]
-                                    ),
-                                )
-                                .at(loads.data.source.clone()),
-                            )
-                        })?,
-                    );
-                }
-                Ok(Some(f.try_into().expect("three")))
-            };
+        for (spec, [force, point, torque]) in loads.forces.iter().zip(columns) {
+            let (force, point, torque) = (next(force)?, next(point)?, next(torque)?);
             channels.push(LoadChannel {
                 name: spec.name.clone(),
                 body: body(&spec.applied_to_body, "applied_to_body", &spec.name)?,
@@ -140,9 +153,9 @@ impl LoadSplines {
                     "point_expressed_in_body",
                     &spec.name,
                 )?,
-                force: fit(cols.force)?,
-                point: fit(cols.point)?,
-                torque: fit(cols.torque)?,
+                force,
+                point,
+                torque,
             });
         }
         Ok(LoadSplines {
@@ -197,11 +210,21 @@ fn eval3(f: &Option<[Function; 3]>, t: f64) -> Vector3<f64> {
     }
 }
 
-/// OpenSim's choice of interpolant for a data column of `n` rows.
-fn column_function(time: &[f64], y: &[f64]) -> Result<Function, crate::model::ModelError> {
+/// OpenSim's choice of interpolant for data columns of `n` rows each: a constant, a
+/// piecewise-linear function, or (from 4 rows) an interpolating cubic GCVSpline.
+fn column_functions(
+    time: &[f64],
+    ys: &[&[f64]],
+) -> Vec<Result<Function, crate::model::ModelError>> {
     match time.len() {
-        1 => Ok(Function::constant(y[0])),
-        2 | 3 => Function::piecewise_linear(time.to_vec(), y.to_vec()),
-        _ => Function::gcv_spline(2, 0.0, time.to_vec(), y.to_vec()),
+        1 => ys.iter().map(|y| Ok(Function::constant(y[0]))).collect(),
+        2 | 3 => ys
+            .iter()
+            .map(|y| Function::piecewise_linear(time.to_vec(), y.to_vec()))
+            .collect(),
+        _ => GcvSpline::fit_columns(2, 0.0, time, ys)
+            .into_iter()
+            .map(|f| f.map(Function::GcvSpline))
+            .collect(),
     }
 }
