@@ -282,7 +282,7 @@ components:
       type: object
       additionalProperties: false
       required: [time_s, forces]
-      description: The measured loads on their own time grid (evaluated at the frame times as OpenSim does, by an interpolating GCVSpline of degree 3 per component).
+      description: The measured loads on their own time grid (evaluated at the frame times as OpenSim does, by an interpolating GCVSpline of degree 3 per component, fitted on the analysed span; within rounding, 1e-13 relative, of OpenSim's whole-file fit).
       properties:
         time_s: {type: array, items: {type: number}, description: 'Sample times (s), strictly increasing, covering the frames.'}
         forces: {type: array, items: {$ref: '#/components/schemas/ExternalForce'}, description: The loads.}

@@ -134,12 +134,7 @@ fn service_latency_and_throughput() {
         &t.join("subject01_walk1_Actuation_force.sto"),
         &t.join("subject01_walk1_grf.xml"),
     );
-    let time: Vec<f64> = req["kinematics"]["time_s"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|v| v.as_f64().unwrap())
-        .collect();
+    let time: Vec<f64> = floats(&req["kinematics"]["time_s"]);
     let i0 = time.len().saturating_sub(100);
     let i1 = (i0 + 99).min(time.len() - 1);
     req["interval"] = json!({"from_s": time[i0], "to_s": time[i1]});
@@ -157,4 +152,46 @@ fn service_latency_and_throughput() {
         60,
         2,
     );
+    // The CMC trial has 54 frames over the swing; the same swing on 100 frames (the CMC
+    // states and forces interpolated linearly onto 100 equally spaced times) costs what a
+    // 100-frame trial costs.
+    let (t0, t1) = (time[0], time[time.len() - 1]);
+    let grid: Vec<f64> = (0..100).map(|i| t0 + (t1 - t0) * i as f64 / 99.0).collect();
+    for key in ["coordinates", "speeds", "accelerations"] {
+        resample(&mut req["kinematics"][key], &time, &grid);
+    }
+    req["kinematics"]["time_s"] = json!(grid);
+    let force_time = floats(&req["actuator_forces"]["time_s"]);
+    resample(&mut req["actuator_forces"]["forces_N"], &force_time, &grid);
+    req["actuator_forces"]["time_s"] = json!(grid);
+    req["interval"] = json!({"from_s": t0, "to_s": t1});
+    bench(
+        &format!("gait2354, 100 frames ({t0:.3}-{t1:.3} s, CMC resampled), inline model"),
+        &url,
+        serde_json::to_vec(&req).unwrap(),
+        30,
+        60,
+        2,
+    );
+}
+
+fn floats(v: &serde_json::Value) -> Vec<f64> {
+    v.as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect()
+}
+
+/// Each series of the object `map` (on `time`), linearly interpolated onto `grid`.
+fn resample(map: &mut serde_json::Value, time: &[f64], grid: &[f64]) {
+    for series in map.as_object_mut().unwrap().values_mut() {
+        let y = floats(series);
+        let at = |t: f64| {
+            let k = time.partition_point(|&s| s <= t).clamp(1, time.len() - 1);
+            let w = (t - time[k - 1]) / (time[k] - time[k - 1]);
+            y[k - 1] + w * (y[k] - y[k - 1])
+        };
+        *series = json!(grid.iter().map(|&t| at(t)).collect::<Vec<f64>>());
+    }
 }

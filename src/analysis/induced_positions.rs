@@ -18,23 +18,78 @@ pub struct AccelerationSeries<'a> {
     pub u0: &'a [f64],
 }
 
-/// Results in SI (rad, m; rad/s, m/s), `[frame][coordinate]` per series.
+/// Coordinate values on the frames of the grid: `frame(f)` is the `nq` values at frame `f`
+/// (one allocation per series, frames contiguous).
+#[derive(Debug, Clone, PartialEq)]
+pub struct FrameSeries {
+    n_frames: usize,
+    nq: usize,
+    values: Vec<f64>,
+}
+
+impl FrameSeries {
+    pub fn zeros(n_frames: usize, nq: usize) -> FrameSeries {
+        FrameSeries {
+            n_frames,
+            nq,
+            values: vec![0.0; n_frames * nq],
+        }
+    }
+
+    /// Frame by frame from `value(frame, coordinate)`.
+    pub fn from_fn(n_frames: usize, nq: usize, value: impl Fn(usize, usize) -> f64) -> FrameSeries {
+        let mut s = FrameSeries::zeros(n_frames, nq);
+        for f in 0..n_frames {
+            for (k, v) in s.frame_mut(f).iter_mut().enumerate() {
+                *v = value(f, k);
+            }
+        }
+        s
+    }
+
+    pub fn n_frames(&self) -> usize {
+        self.n_frames
+    }
+
+    /// The coordinates' values at frame `f`.
+    pub fn frame(&self, f: usize) -> &[f64] {
+        &self.values[f * self.nq..(f + 1) * self.nq]
+    }
+
+    fn frame_mut(&mut self, f: usize) -> &mut [f64] {
+        &mut self.values[f * self.nq..(f + 1) * self.nq]
+    }
+
+    /// Sets coordinate `k` at every frame.
+    fn set_coordinate(&mut self, k: usize, series: &[f64]) {
+        for (f, v) in series.iter().enumerate() {
+            self.values[f * self.nq + k] = *v;
+        }
+    }
+
+    /// The frames in order.
+    pub fn frames(&self) -> impl Iterator<Item = &[f64]> + '_ {
+        (0..self.n_frames).map(|f| self.frame(f))
+    }
+}
+
+/// Results in SI (rad, m; rad/s, m/s), one [`FrameSeries`] per series.
 #[derive(Debug, Clone)]
 pub struct InducedPositions {
     pub rule: Integration,
     pub time: Vec<f64>,
     pub q0: Vec<f64>,
     pub qdot0: Vec<f64>,
-    pub initial_velocity_term: Vec<Vec<f64>>,
-    pub observed: Vec<Vec<f64>>,
+    pub initial_velocity_term: FrameSeries,
+    pub observed: FrameSeries,
     /// Per contributor: induced position change and induced velocity.
-    pub positions: Vec<Vec<Vec<f64>>>,
-    pub velocities: Vec<Vec<Vec<f64>>>,
+    pub positions: Vec<FrameSeries>,
+    pub velocities: Vec<FrameSeries>,
     /// initial-velocity term + all contributors except `total`.
-    pub sum: Vec<Vec<f64>>,
+    pub sum: FrameSeries,
     /// observed − sum.
-    pub residual: Vec<Vec<f64>>,
-    pub measured_double_integrated: Vec<Vec<f64>>,
+    pub residual: FrameSeries,
+    pub measured_double_integrated: FrameSeries,
     /// Index of the `total` contributor, if present.
     pub total: Option<usize>,
 }
@@ -45,9 +100,8 @@ pub fn induced_positions(s: &AccelerationSeries, rule: Integration) -> InducedPo
     let nq = s.u0.len();
     let integ = DoubleIntegrator::new(s.time, rule);
     let (mut v, mut q) = (vec![0.0; nf], vec![0.0; nf]);
-    let zeros = || vec![vec![0.0; nq]; nf];
-    let mut positions = vec![zeros(); nc];
-    let mut velocities = vec![zeros(); nc];
+    let mut positions = vec![FrameSeries::zeros(nf, nq); nc];
+    let mut velocities = vec![FrameSeries::zeros(nf, nq); nc];
     let mut a = vec![0.0; nf];
     for c in 0..nc {
         for k in 0..nq {
@@ -55,45 +109,33 @@ pub fn induced_positions(s: &AccelerationSeries, rule: Integration) -> InducedPo
                 *x = (s.acc)(f, c, k);
             }
             integ.integrate(&a, &mut v, &mut q);
-            for f in 0..nf {
-                positions[c][f][k] = q[f];
-                velocities[c][f][k] = v[f];
-            }
+            positions[c].set_coordinate(k, &q);
+            velocities[c].set_coordinate(k, &v);
         }
     }
-    let mut measured = zeros();
+    let mut measured = FrameSeries::zeros(nf, nq);
     for k in 0..nq {
         for (f, x) in a.iter_mut().enumerate() {
             *x = s.udot_measured[f][k];
         }
         integ.integrate(&a, &mut v, &mut q);
-        for f in 0..nf {
-            measured[f][k] = q[f];
-        }
+        measured.set_coordinate(k, &q);
     }
     let t0 = s.time[0];
     let q0 = s.q[0].to_vec();
-    let initial: Vec<Vec<f64>> = (0..nf)
-        .map(|f| s.u0.iter().map(|u| u * (s.time[f] - t0)).collect())
-        .collect();
-    let observed: Vec<Vec<f64>> = (0..nf)
-        .map(|f| (0..nq).map(|k| s.q[f][k] - q0[k]).collect())
-        .collect();
+    let initial = FrameSeries::from_fn(nf, nq, |f, k| s.u0[k] * (s.time[f] - t0));
+    let observed = FrameSeries::from_fn(nf, nq, |f, k| s.q[f][k] - q0[k]);
     let total = s.contributors.iter().position(|c| c == "total");
     let mut sum = initial.clone();
     for (c, p) in positions.iter().enumerate() {
         if Some(c) == total {
             continue;
         }
-        for f in 0..nf {
-            for k in 0..nq {
-                sum[f][k] += p[f][k];
-            }
+        for (acc, x) in sum.values.iter_mut().zip(&p.values) {
+            *acc += x;
         }
     }
-    let residual = (0..nf)
-        .map(|f| (0..nq).map(|k| observed[f][k] - sum[f][k]).collect())
-        .collect();
+    let residual = FrameSeries::from_fn(nf, nq, |f, k| observed.frame(f)[k] - sum.frame(f)[k]);
     InducedPositions {
         rule: integ.rule(),
         time: s.time.to_vec(),

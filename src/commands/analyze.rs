@@ -12,7 +12,9 @@ use serde_json::{json, Map, Value};
 use crate::analysis::events::{contact_events, find_swing, EndEvent, Swing};
 use crate::analysis::generalized_forces::actuator_columns;
 use crate::analysis::groups::{joint_class, muscle_groups, GroupOverrides, MuscleInfo, Side};
-use crate::analysis::induced_positions::{induced_positions, AccelerationSeries, InducedPositions};
+use crate::analysis::induced_positions::{
+    induced_positions, AccelerationSeries, FrameSeries, InducedPositions,
+};
 use crate::analysis::integration::Integration;
 use crate::commands::iaa::{
     problem_for_rows, problem_sharing_loads, read_inputs, run_problem_parallel, IaaArgs,
@@ -196,7 +198,7 @@ fn infer_side(inputs: &TrialInputs, args: &AnalyzeArgs, row: usize) -> (Option<S
     let t = inputs.kinematics.time[row];
     // The loads at t, from a fit of the samples around t (equal to the whole-file fit there
     // to rounding); a fit that fails here fails again, with its message, in the analysis.
-    let Ok(loads) = LoadSplines::fit(&inputs.model, &inputs.external, Some([t, t])) else {
+    let Ok(loads) = LoadSplines::fit(&inputs.model, &inputs.external, [t, t]) else {
         return (None, false);
     };
     let off: Vec<Side> = [Side::Right, Side::Left]
@@ -376,7 +378,7 @@ fn decomposition_json(
     let nq = m.n_coordinates();
     let nf = ip.time.len();
     let conv = |k: usize, x: f64| deg_or_m(m, k, x);
-    let row = |v: &Vec<f64>| -> Vec<f64> { (0..nq).map(|k| conv(k, v[k])).collect() };
+    let row = |v: &[f64]| -> Vec<f64> { (0..nq).map(|k| conv(k, v[k])).collect() };
     let last = nf - 1;
     let mut doc = Map::new();
     doc.insert(
@@ -408,7 +410,7 @@ fn decomposition_json(
     doc.insert("q0".into(), json!(row(&ip.q0)));
     doc.insert("qdot0".into(), json!(row(&ip.qdot0)));
     // Every t1 row is converted once and reused below.
-    let contrib_t1: Vec<Vec<f64>> = ip.positions.iter().map(|p| row(&p[last])).collect();
+    let contrib_t1: Vec<Vec<f64>> = ip.positions.iter().map(|p| row(p.frame(last))).collect();
     let mut contributors = Map::new();
     for (c, name) in run.contributors.iter().enumerate() {
         contributors.insert(name.clone(), json!(contrib_t1[c]));
@@ -417,11 +419,11 @@ fn decomposition_json(
         .total
         .map(|t| contrib_t1[t].clone())
         .unwrap_or_else(|| vec![0.0; nq]);
-    let meas = row(&ip.measured_double_integrated[last]);
-    let init = row(&ip.initial_velocity_term[last]);
-    let obs = row(&ip.observed[last]);
-    let sum = row(&ip.sum[last]);
-    let residual = row(&ip.residual[last]);
+    let meas = row(ip.measured_double_integrated.frame(last));
+    let init = row(ip.initial_velocity_term.frame(last));
+    let obs = row(ip.observed.frame(last));
+    let sum = row(ip.sum.frame(last));
+    let residual = row(ip.residual.frame(last));
     doc.insert(
         "at_t1".into(),
         json!({
@@ -443,7 +445,7 @@ fn decomposition_json(
             "note": "observed - sum = -(superposition) - (total_vs_measured_udot) + (integration_of_measured_udot_vs_observed)",
         }),
     );
-    let series = |s: &Vec<Vec<f64>>| -> Vec<Vec<f64>> { s.iter().map(&row).collect() };
+    let series = |s: &FrameSeries| -> Vec<Vec<f64>> { s.frames().map(&row).collect() };
     let mut ts_contrib = Map::new();
     if args.time_series {
         for (c, name) in run.contributors.iter().enumerate() {
@@ -467,7 +469,7 @@ fn decomposition_json(
         let mut at = Map::new();
         let mut ts = Map::new();
         for (c, name) in run.contributors.iter().enumerate() {
-            at.insert(name.clone(), json!(row(&ip.velocities[c][last])));
+            at.insert(name.clone(), json!(row(ip.velocities[c].frame(last))));
             if args.time_series {
                 ts.insert(name.clone(), json!(series(&ip.velocities[c])));
             }
@@ -687,7 +689,7 @@ pub fn analyze(
             for &k in &focus {
                 pn.insert(
                     m.coordinates[k].name.clone(),
-                    json!(deg_or_m(m, k, ip.positions[c][last][k]) / mean),
+                    json!(deg_or_m(m, k, ip.positions[c].frame(last)[k]) / mean),
                 );
             }
             per.insert(

@@ -296,7 +296,7 @@ pub fn problem_sharing_loads(
     let span = [times[0], times[times.len() - 1]];
     let loads = match fitted.filter(|p| p.rows == rows) {
         Some(p) => p.loads.clone(),
-        None => LoadSplines::fit(&inputs.model, &inputs.external, Some(span))?,
+        None => LoadSplines::fit(&inputs.model, &inputs.external, span)?,
     };
     let mut warnings = inputs.warnings.clone();
     let mut model = inputs.model.clone();

@@ -550,6 +550,49 @@ impl GcvSpline {
             .collect()
     }
 
+    /// The interpolating splines (error variance 0) of the columns `ys` on the knots `x`,
+    /// without the smoothing-parameter search: each at the smallest parameter the search can
+    /// reach. With error variance 0 the search minimises the residual, which falls with the
+    /// parameter until it reaches rounding noise; it stops somewhere in that noise, 1e-15 to
+    /// ~1e-12 in `p·el` on ground-reaction data, where every spline interpolates the data to
+    /// rounding. So these splines differ from [`GcvSpline::fit_columns`]' (OpenSim's) by
+    /// rounding only (tests/external_loads_window.rs measures it on a real file), for one
+    /// band decomposition instead of ~80 per column.
+    pub fn interpolating_columns(
+        half_order: usize,
+        x: &[f64],
+        ys: &[&[f64]],
+    ) -> Vec<Result<GcvSpline, ModelError>> {
+        let checked: Vec<Result<(), ModelError>> = ys
+            .iter()
+            .map(|y| Self::check(half_order, 0.0, x, y))
+            .collect();
+        let nonzero: Vec<usize> = (0..ys.len())
+            .filter(|&j| checked[j].is_ok() && ys[j].iter().any(|&v| v != 0.0))
+            .collect();
+        let cols: Vec<&[f64]> = nonzero.iter().map(|&j| ys[j]).collect();
+        let mut fitted = gcvspl::interpolating_columns(half_order, x, &cols).into_iter();
+        let mut next_nonzero = nonzero.iter().peekable();
+        checked
+            .into_iter()
+            .enumerate()
+            .map(|(j, ok)| {
+                ok?;
+                let coefficients = match next_nonzero.next_if_eq(&&j) {
+                    Some(_) => fitted.next().expect("one fit per non-zero column"),
+                    None => vec![0.0; x.len()],
+                };
+                Ok(GcvSpline {
+                    half_order,
+                    error_variance: 0.0,
+                    x: x.to_vec(),
+                    y: ys[j].to_vec(),
+                    coefficients,
+                })
+            })
+            .collect()
+    }
+
     /// What a fit needs of its inputs: a supported half-order, a finite error variance and at
     /// least `2*half_order` finite points with x strictly increasing.
     fn check(
@@ -1568,6 +1611,23 @@ mod gcvspl {
             gf2 = gf1;
             r1 /= 2.0;
         }
+    }
+
+    /// The interpolating limit of each column on the knots `x`: SPLC at the smallest
+    /// smoothing parameter the search can reach (`p·el = 1e-15`, where it clamps), one band
+    /// decomposition for all columns (see `GcvSpline::interpolating_columns`).
+    pub(super) fn interpolating_columns(
+        half_order: usize,
+        x: &[f64],
+        ys: &[&[f64]],
+    ) -> Vec<Vec<f64>> {
+        if ys.is_empty() {
+            return Vec::new();
+        }
+        let k = Knots::new(half_order, x);
+        let mut batch = Batch::new(&k, ys);
+        batch.splc(&k, 0.0);
+        (0..ys.len()).map(|j| batch.column(j)).collect()
     }
 
     /// The rest of the search for one column, from label 50 (the criterion rose at `r1`

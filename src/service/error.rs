@@ -438,29 +438,38 @@ pub fn pointer_of(path: &serde_path_to_error::Path) -> String {
 /// Parses a JSON body into `T`: syntax errors are 400 `invalid-json`, shape errors 422
 /// `invalid-field` with the JSON pointer of the offending field.
 pub fn parse_json<T: serde::de::DeserializeOwned>(body: &[u8]) -> Result<T, ApiError> {
-    // The typed pass alone on a good body (building a `Value` first cost as much as the typed
-    // pass itself on an 800 kB trial). Only when it fails is the body read as a plain JSON
-    // value, to tell a broken body (400, whatever its shape) from a wrong shape (422).
+    // The typed pass alone on a good body, without tracking where it is (building a `Value`
+    // first, or tracking the path of every number, each cost as much as the typed pass itself
+    // on an 800 kB trial). Only when it fails is the body read again: as a plain JSON value,
+    // to tell a broken body (400, whatever its shape) from a wrong shape (422), and with the
+    // path tracked, to say where the shape is wrong.
     let mut de = serde_json::Deserializer::from_slice(body);
-    let typed: Result<T, _> = serde_path_to_error::deserialize(&mut de);
-    let shape_error = match typed {
-        Ok(v) => match de.end() {
-            Ok(()) => return Ok(v),
-            Err(e) => ApiError::InvalidJson {
-                detail: format!("trailing characters after the JSON value: {e}"),
-                line: e.line(),
-                column: e.column(),
-            },
-        },
-        Err(e) => json_error(e),
-    };
-    match serde_json::from_slice::<serde_json::Value>(body) {
-        Err(e) => Err(ApiError::InvalidJson {
+    if let Ok(v) = T::deserialize(&mut de) {
+        if de.end().is_ok() {
+            return Ok(v);
+        }
+    }
+    if let Err(e) = serde_json::from_slice::<serde_json::Value>(body) {
+        return Err(ApiError::InvalidJson {
             detail: e.to_string(),
             line: e.line(),
             column: e.column(),
-        }),
-        Ok(_) => Err(shape_error),
+        });
+    }
+    let mut de = serde_json::Deserializer::from_slice(body);
+    let typed: Result<T, _> = serde_path_to_error::deserialize(&mut de);
+    match typed {
+        Err(e) => Err(json_error(e)),
+        // The typed value parses: what failed is the end of the body (a well-formed value cannot
+        // have trailing characters, but the first pass stopped at them).
+        Ok(_) => {
+            let at = de.end().err();
+            Err(ApiError::InvalidJson {
+                detail: "trailing characters after the JSON value".into(),
+                line: at.as_ref().map_or(0, |e| e.line()),
+                column: at.as_ref().map_or(0, |e| e.column()),
+            })
+        }
     }
 }
 

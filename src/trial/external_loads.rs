@@ -49,38 +49,40 @@ pub struct AppliedLoad {
 const WINDOW_MARGIN_SAMPLES: usize = 60;
 
 impl LoadSplines {
-    /// Splines of the whole data file (what OpenSim's ExternalForce fits).
+    /// Splines of the whole data file, by OpenSim's own search (what OpenSim's ExternalForce
+    /// fits, bit for bit).
     pub fn new(model: &Model, loads: &ExternalLoads) -> Result<LoadSplines, Error> {
-        Self::fit(model, loads, None)
+        Self::fit_rows(
+            model,
+            loads,
+            0,
+            loads.data.time.len() - 1,
+            Fit::OpenSimSearch,
+        )
     }
 
-    /// Splines of the samples in `window` (s) plus a margin of samples on each side; for long
-    /// files this is much cheaper than fitting all of them, and inside the window the values
-    /// agree with the whole-file fit to rounding (see tests).
+    /// Splines of the samples in `window` (s) plus a margin of samples on each side, each
+    /// at the interpolating limit of OpenSim's search (see
+    /// [`GcvSpline::interpolating_columns`]): for long files this is much cheaper than
+    /// fitting all of them with the search, and inside the window the values agree with
+    /// the whole-file fit to rounding (tests/external_loads_window.rs).
     pub fn fit(
         model: &Model,
         loads: &ExternalLoads,
-        window: Option<[f64; 2]>,
+        [a, b]: [f64; 2],
     ) -> Result<LoadSplines, Error> {
         let all = &loads.data.time;
-        let (i0, i1) = match window {
-            None => (0, all.len() - 1),
-            Some([a, b]) => {
-                let lo = all
-                    .partition_point(|&t| t < a)
-                    .saturating_sub(WINDOW_MARGIN_SAMPLES);
-                let hi =
-                    (all.partition_point(|&t| t <= b) + WINDOW_MARGIN_SAMPLES).min(all.len() - 1);
-                (lo, hi.max(lo))
-            }
-        };
-        Self::fit_rows(model, loads, i0, i1)
+        let lo = all
+            .partition_point(|&t| t < a)
+            .saturating_sub(WINDOW_MARGIN_SAMPLES);
+        let hi = (all.partition_point(|&t| t <= b) + WINDOW_MARGIN_SAMPLES).min(all.len() - 1);
+        Self::fit_rows(model, loads, lo, hi.max(lo), Fit::InterpolatingLimit)
     }
 
     /// The channels only (bodies, frames, which columns), checked against the model, with
     /// functions that hold the first sample: for the layout, not for values. No fitting.
     pub fn layout(model: &Model, loads: &ExternalLoads) -> Result<LoadSplines, Error> {
-        Self::fit_rows(model, loads, 0, 0)
+        Self::fit_rows(model, loads, 0, 0, Fit::InterpolatingLimit)
     }
 
     /// Splines of the data rows `i0..=i1`.
@@ -89,6 +91,7 @@ impl LoadSplines {
         loads: &ExternalLoads,
         i0: usize,
         i1: usize,
+        how: Fit,
     ) -> Result<LoadSplines, Error> {
         let all = &loads.data.time;
         let time = &all[i0..=i1];
@@ -111,12 +114,18 @@ impl LoadSplines {
                 [c.force, c.point, c.torque]
             })
             .collect();
-        let wanted: Vec<usize> = columns.iter().flatten().flatten().flatten().copied().collect();
+        let wanted: Vec<usize> = columns
+            .iter()
+            .flatten()
+            .flatten()
+            .flatten()
+            .copied()
+            .collect();
         let data: Vec<&[f64]> = wanted
             .iter()
             .map(|&k| &loads.data.column_at(k)[i0..=i1])
             .collect();
-        let mut fitted = column_functions(time, &data).into_iter().zip(&wanted);
+        let mut fitted = column_functions(time, &data, how).into_iter().zip(&wanted);
         let mut next = |c: Option<[usize; 3]>| -> Result<Option<[Function; 3]>, Error> {
             let Some(_) = c else { return Ok(None) };
             let mut f = Vec::with_capacity(3);
@@ -126,10 +135,7 @@ impl LoadSplines {
                     Error::from(
                         InputError::new(
                             "external-loads-data",
-                            format!(
-                                "cannot interpolate column '{}': {e}",
-                                loads.data.labels[k]
-                            ),
+                            format!("cannot interpolate column '{}': {e}", loads.data.labels[k]),
                         )
                         .at(loads.data.source.clone()),
                     )
@@ -210,11 +216,21 @@ fn eval3(f: &Option<[Function; 3]>, t: f64) -> Vector3<f64> {
     }
 }
 
+/// How the data columns' GCVSplines are fitted.
+#[derive(Debug, Clone, Copy)]
+enum Fit {
+    /// Woltring's smoothing-parameter search, as OpenSim runs it.
+    OpenSimSearch,
+    /// The limit that search tends to for error variance 0, directly.
+    InterpolatingLimit,
+}
+
 /// OpenSim's choice of interpolant for data columns of `n` rows each: a constant, a
 /// piecewise-linear function, or (from 4 rows) an interpolating cubic GCVSpline.
 fn column_functions(
     time: &[f64],
     ys: &[&[f64]],
+    how: Fit,
 ) -> Vec<Result<Function, crate::model::ModelError>> {
     match time.len() {
         1 => ys.iter().map(|y| Ok(Function::constant(y[0]))).collect(),
@@ -222,9 +238,12 @@ fn column_functions(
             .iter()
             .map(|y| Function::piecewise_linear(time.to_vec(), y.to_vec()))
             .collect(),
-        _ => GcvSpline::fit_columns(2, 0.0, time, ys)
-            .into_iter()
-            .map(|f| f.map(Function::GcvSpline))
-            .collect(),
+        _ => match how {
+            Fit::OpenSimSearch => GcvSpline::fit_columns(2, 0.0, time, ys),
+            Fit::InterpolatingLimit => GcvSpline::interpolating_columns(2, time, ys),
+        }
+        .into_iter()
+        .map(|f| f.map(Function::GcvSpline))
+        .collect(),
     }
 }
