@@ -9,8 +9,9 @@ pub struct AccelerationSeries<'a> {
     /// Frame times (s), strictly increasing; the first is t0.
     pub time: &'a [f64],
     pub contributors: &'a [String],
-    /// `acc(frame, contributor, coordinate)` (rad/s², m/s²).
-    pub acc: &'a dyn Fn(usize, usize, usize) -> f64,
+    /// `acc(frame, contributor)`: the accelerations the contributor induces at the frame,
+    /// one per coordinate (rad/s², m/s²).
+    pub acc: &'a dyn Fn(usize, usize) -> &'a [f64],
     /// Generalized coordinates and measured accelerations per frame (rad, m; rad/s², m/s²).
     pub q: &'a [&'a [f64]],
     pub udot_measured: &'a [&'a [f64]],
@@ -60,13 +61,6 @@ impl FrameSeries {
         &mut self.values[f * self.nq..(f + 1) * self.nq]
     }
 
-    /// Sets coordinate `k` at every frame.
-    fn set_coordinate(&mut self, k: usize, series: &[f64]) {
-        for (f, v) in series.iter().enumerate() {
-            self.values[f * self.nq + k] = *v;
-        }
-    }
-
     /// The frames in order.
     pub fn frames(&self) -> impl Iterator<Item = &[f64]> + '_ {
         (0..self.n_frames).map(|f| self.frame(f))
@@ -99,28 +93,27 @@ pub fn induced_positions(s: &AccelerationSeries, rule: Integration) -> InducedPo
     let nc = s.contributors.len();
     let nq = s.u0.len();
     let integ = DoubleIntegrator::new(s.time, rule);
-    let (mut v, mut q) = (vec![0.0; nf], vec![0.0; nf]);
+    // Every series of a contributor at once, frame by frame (the layout of `FrameSeries`).
+    let mut a = FrameSeries::zeros(nf, nq);
     let mut positions = vec![FrameSeries::zeros(nf, nq); nc];
     let mut velocities = vec![FrameSeries::zeros(nf, nq); nc];
-    let mut a = vec![0.0; nf];
     for c in 0..nc {
-        for k in 0..nq {
-            for (f, x) in a.iter_mut().enumerate() {
-                *x = (s.acc)(f, c, k);
-            }
-            integ.integrate(&a, &mut v, &mut q);
-            positions[c].set_coordinate(k, &q);
-            velocities[c].set_coordinate(k, &v);
+        for f in 0..nf {
+            a.frame_mut(f).copy_from_slice((s.acc)(f, c));
         }
+        integ.integrate_many(
+            nq,
+            &a.values,
+            &mut velocities[c].values,
+            &mut positions[c].values,
+        );
     }
     let mut measured = FrameSeries::zeros(nf, nq);
-    for k in 0..nq {
-        for (f, x) in a.iter_mut().enumerate() {
-            *x = s.udot_measured[f][k];
-        }
-        integ.integrate(&a, &mut v, &mut q);
-        measured.set_coordinate(k, &q);
+    let mut measured_v = FrameSeries::zeros(nf, nq);
+    for f in 0..nf {
+        a.frame_mut(f).copy_from_slice(&s.udot_measured[f][..nq]);
     }
+    integ.integrate_many(nq, &a.values, &mut measured_v.values, &mut measured.values);
     let t0 = s.time[0];
     let q0 = s.q[0].to_vec();
     let initial = FrameSeries::from_fn(nf, nq, |f, k| s.u0[k] * (s.time[f] - t0));

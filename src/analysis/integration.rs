@@ -107,45 +107,75 @@ impl DoubleIntegrator {
 
     /// Integrates `a` (one sample per grid point) into `v` and `q`.
     pub fn integrate(&self, a: &[f64], v: &mut [f64], q: &mut [f64]) {
+        self.integrate_many(1, a, v, q);
+    }
+
+    /// Integrates `width` series at once, stored grid point by grid point (`a[k*width + j]`
+    /// is series `j` at grid point `k`, and so are `v` and `q`): every series gets the
+    /// operations of [`DoubleIntegrator::integrate`] in the same order, with the loop over
+    /// the series innermost (contiguous, so that it vectorises).
+    pub fn integrate_many(&self, width: usize, a: &[f64], v: &mut [f64], q: &mut [f64]) {
         let n = self.t.len();
-        assert!(a.len() == n && v.len() == n && q.len() == n);
-        let get = |k: usize| a[k];
+        let w = width;
+        assert!(a.len() == n * w && v.len() == n * w && q.len() == n * w);
         let t = &self.t;
-        v[0] = 0.0;
-        q[0] = 0.0;
+        let row = |k: usize| k * w..(k + 1) * w;
+        v[row(0)].fill(0.0);
+        q[row(0)].fill(0.0);
         match self.rule {
             Integration::Trapezoid => {
                 for k in 0..n - 1 {
                     let h = t[k + 1] - t[k];
-                    v[k + 1] = v[k] + 0.5 * (get(k) + get(k + 1)) * h;
-                    q[k + 1] = q[k] + 0.5 * (v[k] + v[k + 1]) * h;
+                    let (a0, a1) = (&a[row(k)], &a[row(k + 1)]);
+                    let (vk, v1) = v[k * w..(k + 2) * w].split_at_mut(w);
+                    for j in 0..w {
+                        v1[j] = vk[j] + 0.5 * (a0[j] + a1[j]) * h;
+                    }
+                    let (qk, q1) = q[k * w..(k + 2) * w].split_at_mut(w);
+                    for j in 0..w {
+                        q1[j] = qk[j] + 0.5 * (vk[j] + v1[j]) * h;
+                    }
                 }
             }
             Integration::CubicSpline => {
                 // second derivatives M (natural: M_0 = M_{n-1} = 0), by forward elimination and
                 // back substitution on the factored system
-                let (h, w, ih) = (&self.h, &self.weights, &self.inv_h);
-                let mut m = vec![0.0; n];
-                let mut rhs = vec![0.0; n];
+                let (h, wt, ih) = (&self.h, &self.weights, &self.inv_h);
+                let mut m = vec![0.0; n * w];
+                let mut rhs = vec![0.0; n * w];
                 for i in 1..n - 1 {
-                    let r =
-                        6.0 * ((get(i + 1) - get(i)) * ih[i] - (get(i) - get(i - 1)) * ih[i - 1]);
-                    rhs[i] = if i == 1 {
-                        r
-                    } else {
-                        r - self.lower[i - 1] * rhs[i - 1]
-                    };
+                    let (am, a0, ap) = (&a[row(i - 1)], &a[row(i)], &a[row(i + 1)]);
+                    let (before, rest) = rhs.split_at_mut(i * w);
+                    let (prev, ri) = (&before[(i - 1) * w..], &mut rest[..w]);
+                    for j in 0..w {
+                        let r = 6.0 * ((ap[j] - a0[j]) * ih[i] - (a0[j] - am[j]) * ih[i - 1]);
+                        ri[j] = if i == 1 {
+                            r
+                        } else {
+                            r - self.lower[i - 1] * prev[j]
+                        };
+                    }
                 }
                 for i in (1..n - 1).rev() {
-                    let next = if i + 1 < n - 1 { m[i + 1] } else { 0.0 };
-                    m[i] = (rhs[i] - h[i] * next) * self.inv_pivot[i - 1];
+                    let (mi, after) = m[i * w..].split_at_mut(w);
+                    let ri = &rhs[row(i)];
+                    for j in 0..w {
+                        let next = if i + 1 < n - 1 { after[j] } else { 0.0 };
+                        mi[j] = (ri[j] - h[i] * next) * self.inv_pivot[i - 1];
+                    }
                 }
                 for k in 0..n - 1 {
-                    let (a0, a1) = (get(k), get(k + 1));
-                    let [half, c3, c2a, c2b, c4a, c4b] = w[k];
-                    v[k + 1] = v[k] + half * (a0 + a1) - c3 * (m[k] + m[k + 1]);
-                    q[k + 1] =
-                        q[k] + v[k] * h[k] + c2a * a0 + c2b * a1 - c4a * m[k] - c4b * m[k + 1];
+                    let (a0, a1) = (&a[row(k)], &a[row(k + 1)]);
+                    let (m0, m1) = (&m[row(k)], &m[row(k + 1)]);
+                    let [half, c3, c2a, c2b, c4a, c4b] = wt[k];
+                    let (vk, v1) = v[k * w..(k + 2) * w].split_at_mut(w);
+                    let (qk, q1) = q[k * w..(k + 2) * w].split_at_mut(w);
+                    for j in 0..w {
+                        v1[j] = vk[j] + half * (a0[j] + a1[j]) - c3 * (m0[j] + m1[j]);
+                        q1[j] = qk[j] + vk[j] * h[k] + c2a * a0[j] + c2b * a1[j]
+                            - c4a * m0[j]
+                            - c4b * m1[j];
+                    }
                 }
             }
         }
@@ -161,6 +191,37 @@ mod tests {
         (0..25)
             .map(|i| 0.3 + 0.01 * i as f64 + 0.003 * ((i * 7 % 5) as f64 / 5.0))
             .collect()
+    }
+
+    #[test]
+    fn many_series_at_once_equal_each_alone_bit_for_bit() {
+        let t = grid();
+        let (n, w) = (t.len(), 7);
+        let a: Vec<f64> = (0..n * w)
+            .map(|i| ((i * 37 % 11) as f64 - 5.0) * 0.7 + (i as f64).sin())
+            .collect();
+        for rule in [Integration::Trapezoid, Integration::CubicSpline] {
+            let d = DoubleIntegrator::new(&t, rule);
+            let (mut v, mut q) = (vec![1.0; n * w], vec![1.0; n * w]);
+            d.integrate_many(w, &a, &mut v, &mut q);
+            for j in 0..w {
+                let aj: Vec<f64> = (0..n).map(|k| a[k * w + j]).collect();
+                let (mut vj, mut qj) = (vec![0.0; n], vec![0.0; n]);
+                d.integrate(&aj, &mut vj, &mut qj);
+                for k in 0..n {
+                    assert_eq!(
+                        v[k * w + j].to_bits(),
+                        vj[k].to_bits(),
+                        "{rule:?} v {k} {j}"
+                    );
+                    assert_eq!(
+                        q[k * w + j].to_bits(),
+                        qj[k].to_bits(),
+                        "{rule:?} q {k} {j}"
+                    );
+                }
+            }
+        }
     }
 
     #[test]

@@ -302,7 +302,12 @@ fn positions_of(problem: &IaaProblem, run: &IaaRun, rule: Integration) -> Induce
     let q: Vec<&[f64]> = problem.rows.iter().map(|&r| k.q[r].as_slice()).collect();
     let udot = k.udot.as_ref().expect("accelerations");
     let ud: Vec<&[f64]> = problem.rows.iter().map(|&r| udot[r].as_slice()).collect();
-    let acc = |f: usize, c: usize, j: usize| run.frames[f].acc[(j, c)];
+    // A frame's accelerations are (coordinate × contributor), column-major: contributor c's
+    // column is contiguous.
+    let acc = |f: usize, c: usize| -> &[f64] {
+        let a = &run.frames[f].acc;
+        &a.as_slice()[c * a.nrows()..(c + 1) * a.nrows()]
+    };
     induced_positions(
         &AccelerationSeries {
             time: &times,
