@@ -173,6 +173,36 @@ fn service_latency_and_throughput() {
         60,
         2,
     );
+    drop(server);
+    // The same request with the model registered at start (`--models-dir`): a lab that sends
+    // many trials of one subject saves the .osim parse of every request.
+    let dir = scratch("bench-models");
+    std::fs::copy(
+        shared.join("opensim/models/gait2354_subject01.osim"),
+        dir.join("gait2354_subject01.osim"),
+    )
+    .unwrap();
+    std::fs::copy(
+        t.join("gait2354_CMC_Actuators.xml"),
+        dir.join("gait2354_subject01.actuators.xml"),
+    )
+    .unwrap();
+    let server = start(|c| {
+        c.workers = gaitdecomp::service::config::default_workers();
+        c.queue = 64;
+        c.deadline = Duration::from_secs(120);
+        c.models_dir = Some(dir.clone());
+    });
+    let url = format!("{}/v1/induced-positions", server.url());
+    req["model"] = json!({"id": "gait2354_subject01"});
+    bench(
+        &format!("gait2354, 100 frames ({t0:.3}-{t1:.3} s, CMC resampled), registered model"),
+        &url,
+        serde_json::to_vec(&req).unwrap(),
+        30,
+        60,
+        2,
+    );
 }
 
 fn floats(v: &serde_json::Value) -> Vec<f64> {
