@@ -251,8 +251,8 @@ fn cases() -> Vec<Case> {
         c("filter with speeds given", IP, with(|v| v["filter"] = json!({"cutoff_Hz": 6})), 422, "bad-option", Some("/filter")),
         c("speeds without accelerations", IP, with(|v| { v["kinematics"].as_object_mut().unwrap().remove("accelerations"); }), 422, "missing-input", Some("/kinematics/accelerations")),
         c("accelerations without speeds", IP, with(|v| { v["kinematics"].as_object_mut().unwrap().remove("speeds"); }), 422, "missing-input", Some("/kinematics/speeds")),
-        c("coordinates only, too few frames", IP, with(|v| { let k = v["kinematics"].as_object_mut().unwrap(); k.remove("speeds"); k.remove("accelerations"); }), 422, "too-few-frames", None),
-        c("coordinates only, irregular sampling", IP, q_only(|v| v["kinematics"]["time_s"] = json!([0.0, 0.01, 0.02, 0.03, 0.05, 0.06, 0.07, 0.08])), 422, "irregular-sampling", None),
+        c("coordinates only, too few frames", IP, with(|v| { let k = v["kinematics"].as_object_mut().unwrap(); k.remove("speeds"); k.remove("accelerations"); }), 422, "too-few-frames", Some("/kinematics/coordinates")),
+        c("coordinates only, irregular sampling", IP, q_only(|v| v["kinematics"]["time_s"] = json!([0.0, 0.01, 0.02, 0.03, 0.05, 0.06, 0.07, 0.08])), 422, "irregular-sampling", Some("/kinematics/coordinates")),
         c("multipart: filter cutoff above Nyquist", IP, q_only_mp(|p| set_part(p, "options", json!({"model_id": "gaitdecomp-default-23dof", "filter": {"cutoff_Hz": 55.5}}).to_string())), 422, "bad-filter", Some("/filter/cutoff_Hz")),
         c("multipart: filter disabled with a cutoff", IP, q_only_mp(|p| set_part(p, "options", json!({"model_id": "gaitdecomp-default-23dof", "filter": {"enabled": false, "cutoff_Hz": 3}}).to_string())), 422, "bad-option", Some("/filter")),
         c("multipart: accelerations without speeds", IP, q_only_mp(|p| { let q = p[1].1.clone(); p.push(("accelerations", q)); }), 400, "invalid-multipart", Some("speeds")),
@@ -293,6 +293,8 @@ fn malformed_requests_get_their_own_4xx_problem() {
     assert!(cases.len() >= 40, "{} cases", cases.len());
     let mut names = std::collections::BTreeSet::new();
     let mut failures = Vec::new();
+    let mut titles: std::collections::BTreeMap<String, std::collections::BTreeSet<String>> =
+        Default::default();
     for case in &cases {
         assert!(names.insert(case.name), "duplicate case {}", case.name);
         let url = format!("{}{}", server.url(), case.path);
@@ -336,6 +338,10 @@ fn malformed_requests_get_their_own_4xx_problem() {
             .unwrap_or("")
             .trim_start_matches("urn:gaitdecomp:problem:")
             .to_string();
+        titles
+            .entry(kind.clone())
+            .or_default()
+            .insert(p["title"].as_str().unwrap_or("").to_string());
         let at_ok = case.at.is_none_or(|at| {
             p["pointer"].as_str().is_some_and(|x| x.starts_with(at))
                 || p["part"].as_str() == Some(at)
@@ -357,6 +363,12 @@ fn malformed_requests_get_their_own_4xx_problem() {
             ));
         }
         assert!(status != 500 && status != 200, "{}: {status}", case.name);
+    }
+    // One title per problem type (RFC 9457), whichever layer found the problem.
+    for (kind, t) in &titles {
+        if t.len() != 1 {
+            failures.push(format!("type {kind} has {} titles: {t:?}", t.len()));
+        }
     }
     assert!(
         failures.is_empty(),

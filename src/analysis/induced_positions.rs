@@ -95,7 +95,11 @@ pub fn induced_positions(s: &AccelerationSeries, rule: Integration) -> InducedPo
     let integ = DoubleIntegrator::new(s.time, rule);
     // Every series of a contributor at once, frame by frame (the layout of `FrameSeries`).
     let mut a = FrameSeries::zeros(nf, nq);
-    let zeros = || (0..nc).map(|_| FrameSeries::zeros(nf, nq)).collect::<Vec<_>>();
+    let zeros = || {
+        (0..nc)
+            .map(|_| FrameSeries::zeros(nf, nq))
+            .collect::<Vec<_>>()
+    };
     let (mut positions, mut velocities) = (zeros(), zeros());
     for c in 0..nc {
         for f in 0..nf {

@@ -84,7 +84,7 @@ fn deg_or_m(model: &Model, k: usize, x: f64) -> f64 {
 fn vertical_force(inputs: &TrialInputs, body: usize) -> Option<(Vec<f64>, Vec<f64>)> {
     let i = inputs
         .load_layout
-        .channels
+        .targets
         .iter()
         .position(|c| c.body == body)?;
     let cols = inputs.external.columns(i);

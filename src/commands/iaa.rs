@@ -16,7 +16,7 @@ use crate::error::{Error, InputError};
 use crate::io::external_loads::ExternalLoads;
 use crate::io::storage::{AngleUnit, Storage};
 use crate::model::{Force, ForceElement, Model};
-use crate::trial::{ActuatorForces, AppliedLoad, Kinematics, LoadSplines};
+use crate::trial::{ActuatorForces, AppliedLoad, Kinematics, LoadLayout, LoadSplines};
 
 /// Inputs of `iaa` as files.
 #[derive(Debug, Clone)]
@@ -158,10 +158,10 @@ fn apply_locks(model: &Model, kin: &mut Kinematics) {
 pub struct TrialInputs {
     pub model: Model,
     pub kinematics: Kinematics,
-    /// The external loads' channels (bodies, frames, columns), validated against the model;
-    /// not fitted, so not for values: an analysis fits its own span ([`problem_for_rows`]), which is where nearly all the fitting cost is saved
-    /// when a lab sends a whole trial and asks for part of it.
-    pub load_layout: LoadSplines,
+    /// Where the external loads act (bodies, frames), checked against the model. Their data
+    /// are fitted by each analysis on its own span ([`problem_for_rows`]): a lab that sends a
+    /// whole trial and asks for part of it pays for that part only.
+    pub load_layout: LoadLayout,
     /// The measured loads as read (for events).
     pub external: ExternalLoads,
     pub settings: ContactSettings,
@@ -223,8 +223,16 @@ impl TrialInputs {
         external: ExternalLoads,
         options: &IaaArgs,
     ) -> Result<TrialInputs, Error> {
+        let source = q.source.clone();
         let mut kinematics = Kinematics::from_storages(&model, q, None, None, options.angles)?;
-        let processing = kinematics.derive_rates(options.filter_hz)?;
+        // (too few frames, irregular sampling: a property of the coordinates' table)
+        let processing =
+            kinematics
+                .derive_rates(options.filter_hz)
+                .map_err(|e| match e.location {
+                    None => e.at(source),
+                    Some(_) => e,
+                })?;
         Self::assemble(model, kinematics, external, options, processing)
     }
 
@@ -237,7 +245,7 @@ impl TrialInputs {
         processing: String,
     ) -> Result<TrialInputs, Error> {
         apply_locks(&model, &mut kinematics);
-        let load_layout = LoadSplines::layout(&model, &external)?;
+        let load_layout = LoadLayout::new(&model, &external)?;
         let settings = contact_settings(&model, &load_layout, options)?;
         let mut warnings: Vec<String> = model.warnings.clone();
         warnings.extend(kinematics.warnings.iter().cloned());
@@ -355,12 +363,12 @@ pub fn read_problem(args: &IaaArgs) -> Result<IaaProblem, Error> {
 
 fn contact_settings(
     model: &Model,
-    loads: &LoadSplines,
+    loads: &LoadLayout,
     args: &IaaArgs,
 ) -> Result<ContactSettings, Error> {
     let bodies: Vec<usize> = if args.contact_bodies.is_empty() {
         let mut b: Vec<usize> = Vec::new();
-        for ch in &loads.channels {
+        for ch in &loads.targets {
             if !b.contains(&ch.body) {
                 b.push(ch.body);
             }
@@ -373,7 +381,7 @@ fn contact_settings(
                 let body = model.body_index(name).ok_or_else(|| {
                     Error::from(InputError::new("unknown-contact-body", format!("contact body '{name}' is not a body of the model")).at("--contact-bodies").with_hint(format!("bodies: {}", model.body_list())))
                 })?;
-                if !loads.channels.iter().any(|c| c.body == body) && args.contact != ContactModel::None {
+                if !loads.targets.iter().any(|c| c.body == body) && args.contact != ContactModel::None {
                     return Err(InputError::new("unknown-contact-body", format!("contact body '{name}' has no external load applied to it"))
                         .at("--contact-bodies")
                         .with_hint("each contact body needs an ExternalForce (its measured force decides when it is constrained and where)")

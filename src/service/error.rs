@@ -171,10 +171,8 @@ impl ApiError {
     fn title(&self) -> String {
         match self {
             ApiError::InvalidJson { .. } => "The body is not well-formed JSON".into(),
-            ApiError::InvalidField { .. } => {
-                "A field has the wrong type, is missing or is unknown".into()
-            }
-            ApiError::Invalid { .. } => "A value of the request is not acceptable".into(),
+            ApiError::InvalidField { .. } => input_title("invalid-field").into(),
+            ApiError::Invalid { kind, .. } => input_title(kind).into(),
             ApiError::UnknownModel { .. } => "Unknown model id".into(),
             ApiError::NotFound { .. } => "No such route".into(),
             ApiError::MethodNotAllowed { .. } => "Method not allowed on this route".into(),
@@ -186,7 +184,7 @@ impl ApiError {
                 Error::Model { .. } => "The model cannot be used".into(),
                 Error::Storage(_) => "A data series or storage file is malformed".into(),
                 Error::ExternalLoads(_) => "The external loads are malformed".into(),
-                Error::Input(_) => "The inputs do not fit together".into(),
+                Error::Input(i) => input_title(&i.kind).into(),
             },
             ApiError::Unauthorized => "An API key is required".into(),
             ApiError::Forbidden => "The API key is not accepted".into(),
@@ -433,6 +431,40 @@ pub fn pointer_of(path: &serde_path_to_error::Path) -> String {
         }
     }
     s
+}
+
+/// The title of an input problem type: one per type (RFC 9457: the title does not change
+/// from occurrence to occurrence), whether the service or the library found the problem.
+fn input_title(kind: &str) -> &'static str {
+    match kind {
+        "invalid-field" => "A field has the wrong type, is missing or is unknown",
+        "bad-interval" => "The interval of frames is not valid",
+        "bad-option" => "An option is not valid",
+        "bad-filter" => "The filter setting is not valid",
+        "bad-kinematics" => "The kinematics are not valid",
+        "event-not-found" => "A gait event is not in the trial",
+        "missing-input" => "An input the analysis needs is missing",
+        "missing-actuator" | "unknown-actuator" => "An actuator force does not match the model",
+        "missing-coordinate" | "unknown-coordinate" => "A coordinate does not match the model",
+        "unknown-body" | "unknown-contact-body" => "A body does not match the model",
+        "invalid-groups" => "The muscle groups are not valid",
+        "time-grid-mismatch" | "time-grids-do-not-overlap" | "time-out-of-range" => {
+            "The time grids do not fit together"
+        }
+        "too-few-frames" => "Too few frames",
+        "irregular-sampling" => "The kinematics are not uniformly sampled",
+        "singular-contact-constraint" | "singular-mass-matrix" => {
+            "The equations of motion cannot be solved at a frame"
+        }
+        "external-loads-data" => "The external loads are malformed",
+        "file-unreadable" => "A file cannot be read",
+        "invalid-force-element" | "unsupported-force-element" => {
+            "A force element of the model cannot be used"
+        }
+        "invalid-encoding" => "A part is not valid text",
+        "invalid-model-reference" => "The model reference is not valid",
+        _ => "The inputs do not fit together",
+    }
 }
 
 /// Parses a JSON body into `T`: syntax errors are 400 `invalid-json`, shape errors 422

@@ -1,6 +1,7 @@
 //! Measured external loads (GRF, COP, free torque) mapped onto the model and evaluated at any
 //! time the way OpenSim's ExternalForce does: each column through a GCVSpline of degree 3
-//! (interpolating) of the whole data file (piecewise linear for 2–3 rows, constant for 1).
+//! (interpolating) of the whole data file (piecewise linear for 2–3 rows, constant for 1), or
+//! of the analysed span only. [`LoadLayout`] is the mapping alone, without the data.
 
 use nalgebra::Vector3;
 
@@ -9,6 +10,62 @@ use crate::error::{Error, InputError};
 use crate::io::external_loads::ExternalLoads;
 use crate::model::function::GcvSpline;
 use crate::model::{Function, Model};
+
+/// Where one external force acts on the model.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct LoadTarget {
+    pub name: String,
+    /// Body the load is applied to.
+    pub body: usize,
+    /// Bodies (0 = ground) the force/torque and the point are expressed in.
+    pub force_frame: usize,
+    pub point_frame: usize,
+}
+
+/// The external forces of a loads file mapped onto a model (each body name checked), without
+/// fitting any of the data: what a request needs to know before the analysed span is known.
+#[derive(Debug, Clone)]
+pub struct LoadLayout {
+    pub targets: Vec<LoadTarget>,
+}
+
+impl LoadLayout {
+    pub fn new(model: &Model, loads: &ExternalLoads) -> Result<LoadLayout, Error> {
+        let body = |name: &str, what: &str, force: &str| -> Result<usize, Error> {
+            let n = name.rsplit('/').next().unwrap_or(name);
+            model.body_index(n).ok_or_else(|| {
+                InputError::new(
+                    "unknown-body",
+                    format!("ExternalForce '{force}': {what} '{n}' is not a body of the model"),
+                )
+                .at(format!("ExternalLoads {force}"))
+                .with_hint(format!("bodies: {}", model.body_list()))
+                .into()
+            })
+        };
+        let targets = loads
+            .forces
+            .iter()
+            .map(|spec| {
+                Ok(LoadTarget {
+                    name: spec.name.clone(),
+                    body: body(&spec.applied_to_body, "applied_to_body", &spec.name)?,
+                    force_frame: body(
+                        &spec.force_expressed_in_body,
+                        "force_expressed_in_body",
+                        &spec.name,
+                    )?,
+                    point_frame: body(
+                        &spec.point_expressed_in_body,
+                        "point_expressed_in_body",
+                        &spec.name,
+                    )?,
+                })
+            })
+            .collect::<Result<_, Error>>()?;
+        Ok(LoadLayout { targets })
+    }
+}
 
 /// One external force, resolved against the model.
 #[derive(Debug, Clone)]
@@ -79,12 +136,6 @@ impl LoadSplines {
         Self::fit_rows(model, loads, lo, hi.max(lo), Fit::InterpolatingLimit)
     }
 
-    /// The channels only (bodies, frames, which columns), checked against the model, with
-    /// functions that hold the first sample: for the layout, not for values. No fitting.
-    pub fn layout(model: &Model, loads: &ExternalLoads) -> Result<LoadSplines, Error> {
-        Self::fit_rows(model, loads, 0, 0, Fit::InterpolatingLimit)
-    }
-
     /// Splines of the data rows `i0..=i1`.
     fn fit_rows(
         model: &Model,
@@ -95,18 +146,7 @@ impl LoadSplines {
     ) -> Result<LoadSplines, Error> {
         let all = &loads.data.time;
         let time = &all[i0..=i1];
-        let body = |name: &str, what: &str, force: &str| -> Result<usize, Error> {
-            let n = name.rsplit('/').next().unwrap_or(name);
-            model.body_index(n).ok_or_else(|| {
-                InputError::new(
-                    "unknown-body",
-                    format!("ExternalForce '{force}': {what} '{n}' is not a body of the model"),
-                )
-                .at(format!("ExternalLoads {force}"))
-                .with_hint(format!("bodies: {}", model.body_list()))
-                .into()
-            })
-        };
+        let layout = LoadLayout::new(model, loads)?;
         // Every data column of every force, fitted together (they share the time knots).
         let columns: Vec<[Option<[usize; 3]>; 3]> = (0..loads.forces.len())
             .map(|i| {
@@ -144,21 +184,13 @@ impl LoadSplines {
             Ok(Some(f.try_into().expect("three")))
         };
         let mut channels = Vec::new();
-        for (spec, [force, point, torque]) in loads.forces.iter().zip(columns) {
+        for (target, [force, point, torque]) in layout.targets.into_iter().zip(columns) {
             let (force, point, torque) = (next(force)?, next(point)?, next(torque)?);
             channels.push(LoadChannel {
-                name: spec.name.clone(),
-                body: body(&spec.applied_to_body, "applied_to_body", &spec.name)?,
-                force_frame: body(
-                    &spec.force_expressed_in_body,
-                    "force_expressed_in_body",
-                    &spec.name,
-                )?,
-                point_frame: body(
-                    &spec.point_expressed_in_body,
-                    "point_expressed_in_body",
-                    &spec.name,
-                )?,
+                name: target.name,
+                body: target.body,
+                force_frame: target.force_frame,
+                point_frame: target.point_frame,
                 force,
                 point,
                 torque,

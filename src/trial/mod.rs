@@ -5,5 +5,5 @@ pub mod external_loads;
 pub mod kinematics;
 
 pub use actuator_forces::ActuatorForces;
-pub use external_loads::{AppliedLoad, LoadSplines};
+pub use external_loads::{AppliedLoad, LoadLayout, LoadSplines, LoadTarget};
 pub use kinematics::Kinematics;
