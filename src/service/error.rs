@@ -184,7 +184,7 @@ impl ApiError {
                 Error::Model { .. } => "The model cannot be used".into(),
                 Error::Storage(_) => "A data series or storage file is malformed".into(),
                 Error::ExternalLoads(_) => "The external loads are malformed".into(),
-                Error::Input(i) => input_title(&i.kind).into(),
+                Error::Input(i) => input_title(i.kind).into(),
             },
             ApiError::Unauthorized => "An API key is required".into(),
             ApiError::Forbidden => "The API key is not accepted".into(),
