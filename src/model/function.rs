@@ -2330,6 +2330,59 @@ mod tests {
         println!("{compared} columns compared, {smoothed} GCV fits that left the batch");
     }
 
+    #[test]
+    fn interpolating_limit_agrees_with_the_search_to_rounding() {
+        // The limit that `interpolating_columns` evaluates directly against where OpenSim's
+        // search (error variance 0) ends, on GRF-like columns: values at and between the knots.
+        let mut worst: f64 = 0.0;
+        for m in 1..=3usize {
+            for n in [2 * m, 9, 61, 337] {
+                if n < 2 * m {
+                    continue;
+                }
+                let x: Vec<f64> = (0..n).map(|i| 0.83 + i as f64 / 600.0).collect();
+                let cols: Vec<Vec<f64>> = vec![
+                    x.iter().map(|t| 700.0 * (7.0 * t).sin() + 40.0).collect(),
+                    x.iter()
+                        .enumerate()
+                        .map(|(i, t)| {
+                            if i < n / 2 {
+                                0.0
+                            } else {
+                                650.0 + 30.0 * (90.0 * t).sin()
+                            }
+                        })
+                        .collect(),
+                    x.iter().map(|t| 0.2 * t - 0.0075).collect(),
+                    vec![-0.0075; n],
+                ];
+                let ys: Vec<&[f64]> = cols.iter().map(|c| c.as_slice()).collect();
+                let limit = GcvSpline::interpolating_columns(m, &x, &ys);
+                let searched = GcvSpline::fit_columns(m, 0.0, &x, &ys);
+                for (j, (a, b)) in limit.iter().zip(&searched).enumerate() {
+                    let (a, b) = (a.as_ref().unwrap(), b.as_ref().unwrap());
+                    let scale = cols[j].iter().fold(1e-3f64, |s, v| s.max(v.abs()));
+                    for i in 0..2 * n - 1 {
+                        let t = if i % 2 == 0 {
+                            x[i / 2]
+                        } else {
+                            0.5 * (x[i / 2] + x[i / 2 + 1])
+                        };
+                        for order in 0..2 {
+                            let d = (a.deriv(order, t) - b.deriv(order, t)).abs();
+                            let s = if order == 0 { scale } else { scale * 600.0 };
+                            worst = worst.max(d / s);
+                        }
+                    }
+                }
+            }
+        }
+        println!(
+            "interpolating limit vs search: largest difference {worst:.1e} of the data's scale"
+        );
+        assert!(worst < 1e-13, "{worst}"); // measured 1.3e-15
+    }
+
     use super::*;
 
     fn parse(xml_text: &str) -> Result<Function, ModelError> {
