@@ -450,25 +450,39 @@ fn decomposition_json(
             "note": "observed - sum = -(superposition) - (total_vs_measured_udot) + (integration_of_measured_udot_vs_observed)",
         }),
     );
-    let series = |s: &FrameSeries| -> Vec<Vec<f64>> { s.frames().map(&row).collect() };
-    let mut ts_contrib = Map::new();
+    // A series as a JSON array of frames, built directly (not through Vec<Vec<f64>> and
+    // `to_value`: with time series, that was a quarter of the answer's cost).
+    let series = |s: &FrameSeries| -> Value {
+        Value::Array(
+            s.frames()
+                .map(|f| {
+                    Value::Array(
+                        f.iter()
+                            .enumerate()
+                            .map(|(k, &x)| Value::from(conv(k, x)))
+                            .collect(),
+                    )
+                })
+                .collect(),
+        )
+    };
+    // (Large values are moved into their maps: `json!` would copy them.)
     if args.time_series {
+        let mut ts_contrib = Map::new();
         for (c, name) in run.contributors.iter().enumerate() {
-            ts_contrib.insert(name.clone(), json!(series(&ip.positions[c])));
+            ts_contrib.insert(name.clone(), series(&ip.positions[c]));
         }
-    }
-    if args.time_series {
-        doc.insert(
-            "time_series".into(),
-            json!({
-                "initial_velocity_term": series(&ip.initial_velocity_term),
-                "observed": series(&ip.observed),
-                "sum": series(&ip.sum),
-                "residual": series(&ip.residual),
-                "contributors": ts_contrib,
-                "layout": "[frame][coordinate]",
-            }),
+        let mut ts = Map::new();
+        ts.insert(
+            "initial_velocity_term".into(),
+            series(&ip.initial_velocity_term),
         );
+        ts.insert("observed".into(), series(&ip.observed));
+        ts.insert("sum".into(), series(&ip.sum));
+        ts.insert("residual".into(), series(&ip.residual));
+        ts.insert("contributors".into(), Value::Object(ts_contrib));
+        ts.insert("layout".into(), json!("[frame][coordinate]"));
+        doc.insert("time_series".into(), Value::Object(ts));
     }
     if args.velocities {
         let mut at = Map::new();
@@ -476,12 +490,12 @@ fn decomposition_json(
         for (c, name) in run.contributors.iter().enumerate() {
             at.insert(name.clone(), json!(row(ip.velocities[c].frame(last))));
             if args.time_series {
-                ts.insert(name.clone(), json!(series(&ip.velocities[c])));
+                ts.insert(name.clone(), series(&ip.velocities[c]));
             }
         }
         let mut v = json!({"units": "deg/s for rotational coordinates, m/s for translational", "at_t1": at});
         if args.time_series {
-            v["time_series"] = json!(ts);
+            v["time_series"] = Value::Object(ts);
             v["layout"] = json!("[frame][coordinate]");
         }
         doc.insert("induced_velocities".into(), v);
