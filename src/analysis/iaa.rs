@@ -138,6 +138,8 @@ pub struct IaaSolver<'m> {
     system: ConstraintSystem,
     response: Response,
     with_velocity: Vec<bool>,
+    /// The (q, u) of the prepared frame state, bit patterns (empty before the first frame).
+    state: Vec<u64>,
 }
 
 impl<'m> IaaSolver<'m> {
@@ -193,6 +195,7 @@ impl<'m> IaaSolver<'m> {
             system: ConstraintSystem::default(),
             response: Response::default(),
             with_velocity: vec![false; nc],
+            state: Vec::new(),
         })
     }
 
@@ -229,15 +232,74 @@ impl<'m> IaaSolver<'m> {
 
     /// Solves one frame. `time` is only used in messages.
     pub fn solve(&mut self, input: &IaaFrameInput, time: f64) -> Result<IaaFrame, InputError> {
+        self.prepare(input.q, input.u, time)?;
+        self.decompose(input, time)
+    }
+
+    /// Whether `other` solves the same equations of motion (same bodies, joints, coordinates
+    /// and gravity; the forces may differ): what [`IaaSolver::solve_at_state_of`] needs.
+    pub fn has_dynamics_of(&self, other: &IaaSolver) -> bool {
+        let (a, b) = (self.model, other.model);
+        std::ptr::eq(a, b)
+            || (a.gravity == b.gravity
+                && a.bodies == b.bodies
+                && a.joints == b.joints
+                && a.coordinates == b.coordinates)
+    }
+
+    /// [`IaaSolver::solve`] for a frame whose state `other` has just solved, `other` having the
+    /// dynamics of this solver ([`IaaSolver::has_dynamics_of`]: the joint-moment model of this
+    /// one's, say): the frame's kinematics, mass matrix, gravity and velocity forces and M⁻¹
+    /// are taken from it instead of being computed again (the same numbers, bit for bit).
+    /// When `other`'s last state is not this frame's, they are computed.
+    pub fn solve_at_state_of(
+        &mut self,
+        other: &IaaSolver,
+        input: &IaaFrameInput,
+        time: f64,
+    ) -> Result<IaaFrame, InputError> {
+        debug_assert!(self.has_dynamics_of(other));
+        if other.state == state_bits(input.q, input.u) {
+            self.data.copy_state_from(&other.data);
+            self.velocity.copy_from(&other.velocity);
+            self.gravity.copy_from(&other.gravity);
+            self.vel_acc.copy_from_slice(&other.vel_acc);
+            self.minv.copy_from(&other.minv);
+            self.state.clone_from(&other.state);
+        } else {
+            self.prepare(input.q, input.u, time)?;
+        }
+        self.decompose(input, time)
+    }
+
+    /// The frame state at (q, u): kinematics, mass matrix, velocity and gravity forces, M⁻¹.
+    fn prepare(&mut self, q: &[f64], u: &[f64], time: f64) -> Result<(), InputError> {
         let m = self.model;
-        let n = m.n_coordinates();
         let d = &mut self.data;
-        dynamics::update_positions(m, d, input.q);
-        dynamics::update_velocities(m, d, input.u);
+        self.state.clear();
+        dynamics::update_positions(m, d, q);
+        dynamics::update_velocities(m, d, u);
         dynamics::compute_mass_matrix(m, d);
         dynamics::velocity_force(m, d, &mut self.velocity);
         self.vel_acc.copy_from_slice(&d.acc);
         dynamics::gravity_force(m, d, &mut self.gravity);
+        dynamics::mass_matrix_inverse(d, &mut self.minv, 1e-14).map_err(|_| {
+            InputError::new(
+                "singular-mass-matrix",
+                format!("at t = {time} s the mass matrix is not positive definite"),
+            )
+            .with_hint("check the model's masses and inertias")
+        })?;
+        self.state = state_bits(q, u);
+        Ok(())
+    }
+
+    /// The contributors' accelerations, reactions and COM accelerations at the prepared
+    /// frame state.
+    fn decompose(&mut self, input: &IaaFrameInput, time: f64) -> Result<IaaFrame, InputError> {
+        let m = self.model;
+        let n = m.n_coordinates();
+        let d = &mut self.data;
         actuator_columns(
             m,
             d,
@@ -333,14 +395,8 @@ impl<'m> IaaSolver<'m> {
             });
         }
 
-        // M⁻¹ once per frame; every contributor's answer is then a sparse product with it.
-        dynamics::mass_matrix_inverse(d, &mut self.minv, 1e-14).map_err(|_| {
-            InputError::new(
-                "singular-mass-matrix",
-                format!("at t = {time} s the mass matrix is not positive definite"),
-            )
-            .with_hint("check the model's masses and inertias")
-        })?;
+        // M⁻¹ (once per frame, in `prepare`): every contributor's answer is a sparse product
+        // with it.
         let minv = &self.minv;
 
         // The active set: OpenSim's unilateral conditions on the total solution, foot by foot,
@@ -428,6 +484,11 @@ impl<'m> IaaSolver<'m> {
             n_multipliers,
         })
     }
+}
+
+/// The bit patterns of (q, u).
+fn state_bits(q: &[f64], u: &[f64]) -> Vec<u64> {
+    q.iter().chain(u).map(|x| x.to_bits()).collect()
 }
 
 /// Jacobian of the whole-body COM and its velocity term: a_com = J·u̇ + c.

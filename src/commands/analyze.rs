@@ -17,8 +17,8 @@ use crate::analysis::induced_positions::{
 };
 use crate::analysis::integration::Integration;
 use crate::commands::iaa::{
-    problem_for_rows, problem_sharing_loads, read_inputs, run_problem_parallel, IaaArgs,
-    IaaProblem, IaaRun, TrialInputs,
+    problem_for_rows, problem_sharing_loads, read_inputs, run_problem_parallel,
+    run_problems_parallel, IaaArgs, IaaProblem, IaaRun, TrialInputs,
 };
 use crate::dynamics::{self, Data};
 use crate::error::{Error, InputError};
@@ -610,10 +610,27 @@ pub fn analyze(
     doc.insert("generator".into(), json!({"software": "gaitdecomp", "version": env!("CARGO_PKG_VERSION"), "analysis": "induced positions (Anderson, Goldberg, Pandy & Delp 2004)"}));
     let mut warnings = inputs.warnings.clone();
 
+    // The actuator analysis (with the trial's forces) and the joint-moment one, run together:
+    // they solve the same equations of motion at the same frames.
+    let actuator_problem = forces
+        .map(|f| problem_for_rows(inputs, chosen.rows.clone(), Some(f), false))
+        .transpose()?;
+    let jm_problem = problem_sharing_loads(
+        inputs,
+        chosen.rows.clone(),
+        None,
+        true,
+        actuator_problem.as_ref(),
+    )?;
+    let (actuator_run, jm_run) = match &actuator_problem {
+        Some(p) => {
+            let (run, jm) = run_problems_parallel(p, &jm_problem, args.threads)?;
+            (Some(run), jm)
+        }
+        None => (None, run_problem_parallel(&jm_problem, args.threads)?),
+    };
     let mut actuator_part: Option<(IaaProblem, IaaRun, InducedPositions)> = None;
-    if let Some(f) = forces {
-        let problem = problem_for_rows(inputs, chosen.rows.clone(), Some(f), false)?;
-        let run = run_problem_parallel(&problem, args.threads)?;
+    if let (Some(problem), Some(run)) = (actuator_problem, actuator_run) {
         let ip = positions_of(&problem, &run, args.integration);
         warnings.extend(
             problem
@@ -625,14 +642,6 @@ pub fn analyze(
         );
         actuator_part = Some((problem, run, ip));
     }
-    let jm_problem = problem_sharing_loads(
-        inputs,
-        chosen.rows.clone(),
-        None,
-        true,
-        actuator_part.as_ref().map(|(p, _, _)| p),
-    )?;
-    let jm_run = run_problem_parallel(&jm_problem, args.threads)?;
     let jm_ip = positions_of(&jm_problem, &jm_run, args.integration);
 
     // groups

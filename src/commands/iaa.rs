@@ -504,51 +504,140 @@ struct FrameOut {
     actuator_generalized_force: DVector<f64>,
 }
 
-/// Solves the frames `range` (indices into `problem.rows`) with one solver.
 /// One solver's share of a run: the contributor names and its frames.
 type RangeOut = (Vec<String>, Vec<FrameOut>);
 
-/// Solves the rows `range` with one solver.
-fn solve_range(problem: &IaaProblem, range: std::ops::Range<usize>) -> Result<RangeOut, Error> {
-    let m = &problem.model;
-    let mut solver = IaaSolver::new(
-        m,
+fn solver_for(problem: &IaaProblem) -> Result<IaaSolver<'_>, Error> {
+    Ok(IaaSolver::new(
+        &problem.model,
         problem.forces.actuators.clone(),
         problem.settings.clone(),
-    )?;
-    let names = solver.contributors.iter().map(|c| c.0.clone()).collect();
-    let mut poses = load_poses(problem);
-    let mut out = Vec::with_capacity(range.len());
-    for i in range {
-        let r = problem.rows[i];
-        let (loads, norms) = frame_loads(problem, &mut poses, solver.data(), r);
-        let k = &problem.kinematics;
-        let f = &problem.forces.values[i];
-        let frame = solver
-            .solve(
-                &IaaFrameInput {
-                    q: &k.q[r],
-                    u: &k.u[r],
-                    actuator_forces: f,
-                    loads: &loads,
-                    load_force_norms: &norms,
-                },
-                k.time[r],
-            )
-            .map_err(|e| Error::from(e.at(format!("kinematics row {r} (t = {} s)", k.time[r]))))?;
-        let actuator_generalized_force =
-            solver.actuator_unit_columns() * DVector::from_column_slice(f);
-        let udot = k.udot.as_ref().expect("accelerations are read for IAA");
-        let inverse_dynamics = solver.inverse_dynamics_with_loads(&udot[r], &loads);
-        out.push(FrameOut {
-            frame,
-            inverse_dynamics,
-            loads,
-            norms,
-            actuator_generalized_force,
-        });
+    )?)
+}
+
+fn contributor_names(solver: &IaaSolver) -> Vec<String> {
+    solver.contributors.iter().map(|c| c.0.clone()).collect()
+}
+
+/// Solves frame `i` (an index into `problem.rows`) with `solver`; with `state_of`, at the
+/// frame state that solver has just computed (see [`IaaSolver::solve_at_state_of`]).
+fn solve_frame(
+    problem: &IaaProblem,
+    solver: &mut IaaSolver,
+    poses: &mut Option<Data>,
+    i: usize,
+    state_of: Option<&IaaSolver>,
+) -> Result<FrameOut, Error> {
+    let r = problem.rows[i];
+    let (loads, norms) = frame_loads(problem, poses, solver.data(), r);
+    let k = &problem.kinematics;
+    let f = &problem.forces.values[i];
+    let input = IaaFrameInput {
+        q: &k.q[r],
+        u: &k.u[r],
+        actuator_forces: f,
+        loads: &loads,
+        load_force_norms: &norms,
+    };
+    let frame = match state_of {
+        None => solver.solve(&input, k.time[r]),
+        Some(other) => solver.solve_at_state_of(other, &input, k.time[r]),
     }
-    Ok((names, out))
+    .map_err(|e| Error::from(e.at(format!("kinematics row {r} (t = {} s)", k.time[r]))))?;
+    let actuator_generalized_force = solver.actuator_unit_columns() * DVector::from_column_slice(f);
+    let udot = k.udot.as_ref().expect("accelerations are read for IAA");
+    let inverse_dynamics = solver.inverse_dynamics_with_loads(&udot[r], &loads);
+    Ok(FrameOut {
+        frame,
+        inverse_dynamics,
+        loads,
+        norms,
+        actuator_generalized_force,
+    })
+}
+
+/// Solves the rows `range` with one solver.
+fn solve_range(problem: &IaaProblem, range: std::ops::Range<usize>) -> Result<RangeOut, Error> {
+    let mut solver = solver_for(problem)?;
+    let mut poses = load_poses(problem);
+    let frames = range
+        .map(|i| solve_frame(problem, &mut solver, &mut poses, i, None))
+        .collect::<Result<_, _>>()?;
+    Ok((contributor_names(&solver), frames))
+}
+
+/// Solves the rows `range` of two problems on the same rows of the same kinematics (the
+/// actuator and joint-moment analyses of one trial) frame by frame, the second at the
+/// first's frame state.
+fn solve_range_pair(
+    a: &IaaProblem,
+    b: &IaaProblem,
+    range: std::ops::Range<usize>,
+) -> Result<(RangeOut, RangeOut), Error> {
+    let (mut sa, mut sb) = (solver_for(a)?, solver_for(b)?);
+    let shared = sb.has_dynamics_of(&sa);
+    let (mut pa, mut pb) = (load_poses(a), load_poses(b));
+    let (mut fa, mut fb) = (
+        Vec::with_capacity(range.len()),
+        Vec::with_capacity(range.len()),
+    );
+    for i in range {
+        fa.push(solve_frame(a, &mut sa, &mut pa, i, None)?);
+        fb.push(solve_frame(b, &mut sb, &mut pb, i, shared.then_some(&sa))?);
+    }
+    Ok(((contributor_names(&sa), fa), (contributor_names(&sb), fb)))
+}
+
+/// `solve(range)` over the frames `0..n` split into contiguous ranges, one per thread (each
+/// with its own solvers and workspaces; the models are shared); the parts in frame order.
+fn in_threads<T: Send>(
+    n: usize,
+    threads: usize,
+    solve: impl Fn(std::ops::Range<usize>) -> Result<T, Error> + Sync,
+) -> Result<Vec<T>, Error> {
+    let threads = threads.clamp(1, n.max(1));
+    if threads == 1 {
+        return Ok(vec![solve(0..n)?]);
+    }
+    let chunk = n.div_ceil(threads);
+    let solve = &solve;
+    std::thread::scope(|s| {
+        let handles: Vec<_> = (0..threads)
+            .map(|t| s.spawn(move || solve((t * chunk).min(n)..((t + 1) * chunk).min(n))))
+            .collect();
+        handles
+            .into_iter()
+            .map(|h| {
+                h.join().unwrap_or_else(|_| {
+                    Err(InputError::new("internal-error", "an analysis thread panicked").into())
+                })
+            })
+            .collect()
+    })
+}
+
+/// The parts of a run, in frame order, as one run.
+fn collect_run(parts: Vec<RangeOut>, n: usize) -> IaaRun {
+    let mut run = IaaRun {
+        contributors: Vec::new(),
+        frames: Vec::with_capacity(n),
+        loads: vec![],
+        load_norms: vec![],
+        inverse_dynamics: Vec::with_capacity(n),
+        actuator_generalized_force: vec![],
+    };
+    for (names, frames) in parts {
+        run.contributors = names;
+        for f in frames {
+            run.frames.push(f.frame);
+            run.inverse_dynamics.push(f.inverse_dynamics);
+            run.loads.push(f.loads);
+            run.load_norms.push(f.norms);
+            run.actuator_generalized_force
+                .push(f.actuator_generalized_force);
+        }
+    }
+    run
 }
 
 /// Runs the analysis over the problem's rows on one thread.
@@ -560,52 +649,29 @@ pub fn run_problem(problem: &IaaProblem) -> Result<IaaRun, Error> {
 /// and workspace; the model is shared). Results are in frame order whatever the thread count.
 pub fn run_problem_parallel(problem: &IaaProblem, threads: usize) -> Result<IaaRun, Error> {
     let n = problem.rows.len();
-    let threads = threads.clamp(1, n.max(1));
-    let chunk = n.div_ceil(threads);
-    let parts: Vec<Result<RangeOut, Error>> = if threads == 1 {
-        vec![solve_range(problem, 0..n)]
-    } else {
-        std::thread::scope(|s| {
-            let handles: Vec<_> = (0..threads)
-                .map(|t| {
-                    s.spawn(move || {
-                        solve_range(problem, (t * chunk).min(n)..((t + 1) * chunk).min(n))
-                    })
-                })
-                .collect();
-            handles
-                .into_iter()
-                .map(|h| {
-                    h.join().unwrap_or_else(|_| {
-                        Err(InputError::new("internal-error", "an analysis thread panicked").into())
-                    })
-                })
-                .collect()
-        })
-    };
-    let mut contributors = Vec::new();
-    let mut run = IaaRun {
-        contributors: Vec::new(),
-        frames: Vec::with_capacity(n),
-        loads: vec![],
-        load_norms: vec![],
-        inverse_dynamics: Vec::with_capacity(n),
-        actuator_generalized_force: vec![],
-    };
-    for part in parts {
-        let (names, frames) = part?;
-        contributors = names;
-        for f in frames {
-            run.frames.push(f.frame);
-            run.inverse_dynamics.push(f.inverse_dynamics);
-            run.loads.push(f.loads);
-            run.load_norms.push(f.norms);
-            run.actuator_generalized_force
-                .push(f.actuator_generalized_force);
-        }
+    let parts = in_threads(n, threads, |r| solve_range(problem, r))?;
+    Ok(collect_run(parts, n))
+}
+
+/// [`run_problem_parallel`] for two problems on the same rows of the same kinematics (the
+/// actuator and joint-moment analyses of one trial): both solve the same equations of motion
+/// at each frame, so the second takes the first's frame state (kinematics, mass matrix and
+/// its inverse) instead of computing it again. The runs are what each problem gives alone.
+pub fn run_problems_parallel(
+    a: &IaaProblem,
+    b: &IaaProblem,
+    threads: usize,
+) -> Result<(IaaRun, IaaRun), Error> {
+    let n = a.rows.len();
+    if a.rows != b.rows || a.kinematics.time != b.kinematics.time {
+        return Ok((
+            run_problem_parallel(a, threads)?,
+            run_problem_parallel(b, threads)?,
+        ));
     }
-    run.contributors = contributors;
-    Ok(run)
+    let parts = in_threads(n, threads, |r| solve_range_pair(a, b, r))?;
+    let (pa, pb): (Vec<RangeOut>, Vec<RangeOut>) = parts.into_iter().unzip();
+    Ok((collect_run(pa, n), collect_run(pb, n)))
 }
 
 fn constraint_name(body: &str) -> String {

@@ -72,6 +72,26 @@ pub struct Data {
 }
 
 impl Data {
+    /// Copies the state-dependent contents (poses, velocities, inertias, the mass matrix and
+    /// the scratch) of `other`, a workspace of a model with the same bodies, joints and
+    /// coordinates; the topology tables, which depend on the model only, are kept.
+    pub fn copy_state_from(&mut self, other: &Data) {
+        self.body_rotation.copy_from_slice(&other.body_rotation);
+        self.body_origin.copy_from_slice(&other.body_origin);
+        self.body_com.copy_from_slice(&other.body_com);
+        self.body_velocity.copy_from_slice(&other.body_velocity);
+        self.body_inertia.copy_from_slice(&other.body_inertia);
+        self.joints.clone_from_slice(&other.joints);
+        self.motion.copy_from_slice(&other.motion);
+        self.factor.copy_from(&other.factor);
+        self.factor_inverse.copy_from_slice(&other.factor_inverse);
+        self.acc.copy_from_slice(&other.acc);
+        self.force.copy_from_slice(&other.force);
+        self.composite.copy_from_slice(&other.composite);
+        self.mass_matrix.copy_from(&other.mass_matrix);
+        self.tau.copy_from(&other.tau);
+    }
+
     pub fn new(model: &Model) -> Data {
         let nb = model.bodies.len();
         let nq = model.n_coordinates();
