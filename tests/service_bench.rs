@@ -25,6 +25,24 @@ fn bench(
     n_throughput: usize,
     clients: usize,
 ) {
+    // With GAITDECOMP_BENCH_BODIES=<dir>, the request bodies are written there instead (for
+    // tools/bench/profile_request.sh).
+    if let Ok(dir) = std::env::var("GAITDECOMP_BENCH_BODIES") {
+        let slug: String = name
+            .chars()
+            .map(|c| {
+                if c.is_ascii_alphanumeric() {
+                    c.to_ascii_lowercase()
+                } else {
+                    '-'
+                }
+            })
+            .collect();
+        let path = std::path::Path::new(&dir).join(format!("{}.json", slug.trim_matches('-')));
+        std::fs::write(&path, &body).unwrap();
+        println!("wrote {}: {name}", path.display());
+        return;
+    }
     let cl = client();
     let send = |cl: &reqwest::blocking::Client| {
         let r = cl

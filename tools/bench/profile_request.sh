@@ -1,0 +1,74 @@
+#!/usr/bin/env bash
+# Where one request's time goes, in instructions (valgrind's callgrind; deterministic, unlike
+# wall time on a shared machine): runs `gaitdecomp serve` (one worker) under callgrind, sends it
+# one request of the service benchmark, and prints the inclusive instruction counts of the
+# stages of that request.
+#
+#   tools/bench/profile_request.sh [PATTERN]
+#
+# PATTERN picks the benchmark request by its file name (default: the gait2354 100-frame swing
+# with the model inline; needs ../shared). Needs valgrind and curl.
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+pattern="${1:-gait2354--100-frames*inline-model}"
+work="$(mktemp -d)"
+trap 'rm -rf "$work"' EXIT
+cargo build --release --quiet
+GAITDECOMP_BENCH_BODIES="$work" cargo test --release --quiet --test service_bench -- --ignored --nocapture >/dev/null
+body="$(ls "$work"/$pattern.json 2>/dev/null | head -1 || true)"
+if [ -z "$body" ]; then
+    echo "no benchmark request matches '$pattern'; there are:" >&2
+    ls "$work" >&2
+    exit 1
+fi
+route=induced-positions
+port=18187
+valgrind --tool=callgrind --callgrind-out-file="$work/cg.out" \
+    target/release/gaitdecomp serve --listen "127.0.0.1:$port" --workers 1 >"$work/serve.log" 2>&1 &
+pid=$!
+for _ in $(seq 1 150); do
+    curl -sf "http://127.0.0.1:$port/healthz" >/dev/null && break
+    sleep 0.2
+done
+if [[ "$body" == *registered* ]]; then
+    echo "(the registered-model request needs --models-dir: profile an inline one)" >&2
+fi
+curl -s -o "$work/answer.json" -w "HTTP %{http_code}, answer %{size_download} bytes\n" \
+    -H 'content-type: application/json' --data-binary @"$body" "http://127.0.0.1:$port/v1/$route"
+kill -TERM "$pid"
+wait "$pid" || true
+echo "request: $(basename "$body")"
+callgrind_annotate --tree=calling --inclusive=yes "$work/cg.out" 2>/dev/null | python3 -c '
+import re, sys
+# Blocks of the calling tree: a "*" line (a function, inclusive cost) and its "> " callees.
+blocks, cur = [], None
+for line in sys.stdin:
+    m = re.match(r"\s*([\d,]+) \([^)]*\)\s+([*>])\s+(.*)", line)
+    if not m:
+        continue
+    n, kind, what = int(m.group(1).replace(",", "")), m.group(2), m.group(3)
+    if kind == "*":
+        cur = (n, what, [])
+        blocks.append(cur)
+    elif cur:
+        cur[2].append((n, what))
+def name(what):
+    what = re.sub(r" \[.*\]$", "", what)
+    what = re.sub(r" \(\d[\d,]*x\)$", "", what)
+    return what.split(":")[-1]
+def block(pattern):
+    found = [b for b in blocks if re.search(pattern, b[1])]
+    return max(found, key=lambda b: b[0]) if found else None
+job = block(r"routes\.rs:core::ops::function::FnOnce::call_once$")
+if not job:
+    sys.exit("the request was not found in the profile")
+total = job[0]
+print("the request (pool job)".ljust(64), f"{total:>13,d}  100.0 %")
+for n, what in [c for c in sorted(job[2], reverse=True) if c[0] >= total / 200][:4]:
+    print(f"  {name(what):62s} {n:>13,d}  {100 * n / total:5.1f} %")
+analysis = block(r"commands::analyze::analyze \[")
+if analysis:
+    print("  within the analysis:")
+    for n, what in [c for c in sorted(analysis[2], reverse=True) if c[0] >= total / 200][:6]:
+        print(f"    {name(what):60s} {n:>13,d}  {100 * n / total:5.1f} %")
+'
