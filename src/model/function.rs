@@ -1189,6 +1189,72 @@ mod gcvspl {
         }
     }
 
+    /// SPLC's `e = b + dp*we`, filled column by column, and BANDET on it. BANDET's step for
+    /// column `i` reads and writes the columns up to `i+m`, so column `i+m` is filled just
+    /// before it; after the step, `after(e, i, min(m, i))` runs (BANSOL's forward step for
+    /// row `i` reads row `i` of L, final by then). `l1` = e(-1, i) passes from step to step in
+    /// a register (see `bandet_col`).
+    #[inline(always)]
+    fn fill_and_bandet(
+        e: &mut [f64],
+        b: &[f64],
+        we: &[f64],
+        m: usize,
+        n: usize,
+        dp: f64,
+        mut after: impl FnMut(&mut [f64], usize, usize),
+    ) {
+        let (ia, ib) = interior(m, n);
+        let mut l1 = 0.0;
+        for j in 0..m.min(n) {
+            fill_col(e, b, we, m, j, dp);
+        }
+        for i in 0..ia {
+            if i + m < n {
+                fill_col(e, b, we, m, i + m, dp);
+            }
+            l1 = bandet_col(e, m, i, i, m.min(n - 1 - i), l1);
+            after(e, i, i);
+        }
+        for i in ia..ib {
+            fill_col(e, b, we, m, i + m, dp);
+            l1 = bandet_col(e, m, i, m, m, l1);
+            after(e, i, m);
+        }
+        for i in ib..n {
+            l1 = bandet_col(e, m, i, m.min(i), n - 1 - i, l1);
+            after(e, i, m.min(i));
+        }
+    }
+
+    /// TRINV's backward sweep over the decomposed `e`, with `before(e, i, min(m, n-1-i))`
+    /// run before its step for column `i` (BANSOL's backward step for row `i` reads U's
+    /// column `i`, which that step overwrites). `d1` = e(0, i+1) passes from step to step
+    /// in a register.
+    #[inline(always)]
+    fn trinv_sweep(
+        e: &mut [f64],
+        m: usize,
+        n: usize,
+        mut before: impl FnMut(&[f64], usize, usize),
+    ) {
+        let mut un = [0.0; super::MAX_GCV_HALF_ORDER + 1];
+        let mut ln = [0.0; super::MAX_GCV_HALF_ORDER + 1];
+        before(e, n - 1, 0);
+        let cn = (n - 1) * (2 * m + 1) + m;
+        let mut d1 = 1.0 / e[cn];
+        e[cn] = d1;
+        let nm = n.saturating_sub(m);
+        for i in (nm..n - 1).rev() {
+            before(e, i, n - 1 - i);
+            d1 = trinv_col(e, &mut un, &mut ln, m, i, n - 1 - i, d1);
+        }
+        for i in (0..nm).rev() {
+            before(e, i, m);
+            d1 = trinv_col(e, &mut un, &mut ln, m, i, m, d1);
+        }
+    }
+
     /// SPLC for one column.
     struct Work<'a> {
         k: &'a Knots,
@@ -1254,50 +1320,20 @@ mod gcvspl {
             let (b, we, y) = (&k.b.v[..], &k.we.v[..], self.y);
             let (e, c) = (&mut self.bwe.v[..], &mut self.c[..]);
 
-            // BANDET, with BANSOL's forward steps (`l1` = e(-1, i), `c1` = c(i-1)).
-            // BANDET's step for column i reads and writes the columns up to i+m, so column
-            // i+m of e = b + dp*we is filled just before it.
-            let (ia, ib) = interior(m, n);
-            let (mut l1, mut c1) = (0.0, 0.0);
-            for j in 0..m.min(n) {
-                fill_col(e, b, we, m, j, dp);
-            }
-            for i in 0..ia {
-                if i + m < n {
-                    fill_col(e, b, we, m, i + m, dp);
-                }
-                l1 = bandet_col(e, m, i, i, m.min(n - 1 - i), l1);
-                c1 = bansol_fwd(e, y, c, m, i, i, c1);
-            }
-            for i in ia..ib {
-                fill_col(e, b, we, m, i + m, dp);
-                l1 = bandet_col(e, m, i, m, m, l1);
-                c1 = bansol_fwd(e, y, c, m, i, m, c1);
-            }
-            for i in ib..n {
-                l1 = bandet_col(e, m, i, m.min(i), n - 1 - i, l1);
-                c1 = bansol_fwd(e, y, c, m, i, m.min(i), c1);
-            }
+            // BANDET, with BANSOL's forward steps (`c1` = c(i-1)).
+            let mut c1 = 0.0;
+            fill_and_bandet(e, b, we, m, n, dp, |e, i, mi| {
+                c1 = bansol_fwd(e, y, c, m, i, mi, c1);
+            });
 
-            // BANSOL's backward steps, with TRINV's backward sweep (`c1` = c(i+1),
-            // `d1` = e(0, i+1)).
-            let mut un = [0.0; super::MAX_GCV_HALF_ORDER + 1];
-            let mut ln = [0.0; super::MAX_GCV_HALF_ORDER + 1];
-            let mut c1 = bansol_bwd(e, c, m, n - 1, 0, 0.0);
-            let cn = (n - 1) * (2 * m + 1) + m;
-            let mut d1 = 1.0 / e[cn];
-            e[cn] = d1;
-            let nm = n.saturating_sub(m);
-            for i in (nm..n - 1).rev() {
-                c1 = bansol_bwd(e, c, m, i, n - 1 - i, c1);
-                d1 = trinv_col(e, &mut un, &mut ln, m, i, n - 1 - i, d1);
-            }
-            for i in (0..nm).rev() {
-                c1 = bansol_bwd(e, c, m, i, m, c1);
-                d1 = trinv_col(e, &mut un, &mut ln, m, i, m, d1);
-            }
+            // BANSOL's backward steps, with TRINV's backward sweep (`c1` = c(i+1)).
+            let mut c1 = 0.0;
+            trinv_sweep(e, m, n, |e, i, mi| {
+                c1 = bansol_bwd(e, c, m, i, mi, c1);
+            });
 
             // TRINV's trace, with the residual sum.
+            let (ia, ib) = interior(m, n);
             let (wx, wy) = (&k.wx[..], k.wy);
             let mut dd = 0.0;
             let mut esn = 0.0;
@@ -1383,25 +1419,8 @@ mod gcvspl {
             let e = &mut self.e.v[..];
             let r = 2 * m + 1;
 
-            // Fill and BANDET, as in `Work::splc_m`.
-            let (ia, ib) = interior(m, n);
-            let mut l1 = 0.0;
-            for j in 0..m.min(n) {
-                fill_col(e, b, we, m, j, dp);
-            }
-            for i in 0..ia {
-                if i + m < n {
-                    fill_col(e, b, we, m, i + m, dp);
-                }
-                l1 = bandet_col(e, m, i, i, m.min(n - 1 - i), l1);
-            }
-            for i in ia..ib {
-                fill_col(e, b, we, m, i + m, dp);
-                l1 = bandet_col(e, m, i, m, m, l1);
-            }
-            for i in ib..n {
-                l1 = bandet_col(e, m, i, m.min(i), n - 1 - i, l1);
-            }
+            // Fill and BANDET, once for all columns.
+            fill_and_bandet(e, b, we, m, n, dp, |_, _, _| {});
 
             // BANSOL forward (`bansol_fwd`): c(i) = y(i) - e(-1,i) c(i-1) - e(-2,i) c(i-2) ...
             let c = &mut self.c[..];
@@ -1436,19 +1455,9 @@ mod gcvspl {
                 }
             }
 
-            // TRINV's backward sweep, then its trace (as in `Work::splc_m`).
-            let mut un = [0.0; super::MAX_GCV_HALF_ORDER + 1];
-            let mut ln = [0.0; super::MAX_GCV_HALF_ORDER + 1];
-            let cn = (n - 1) * r + m;
-            let mut d1 = 1.0 / e[cn];
-            e[cn] = d1;
-            let nm = n.saturating_sub(m);
-            for i in (nm..n - 1).rev() {
-                d1 = trinv_col(e, &mut un, &mut ln, m, i, n - 1 - i, d1);
-            }
-            for i in (0..nm).rev() {
-                d1 = trinv_col(e, &mut un, &mut ln, m, i, m, d1);
-            }
+            // TRINV's backward sweep (after every column's solution: it overwrites U), then
+            // its trace.
+            trinv_sweep(e, m, n, |_, _, _| {});
             let mut dd = 0.0;
             for i in 0..n {
                 trace_col(we, e, m, i, m.min(i), m.min(n - 1 - i), &mut dd);
