@@ -503,27 +503,62 @@ impl GcvSpline {
         x: &[f64],
         ys: &[&[f64]],
     ) -> Vec<Result<GcvSpline, ModelError>> {
-        let checked: Vec<Result<(), ModelError>> = ys
-            .iter()
-            .map(|y| Self::check(half_order, error_variance, x, y))
-            .collect();
-        // All-zero data (the swing foot's GRF columns) fit to all-zero coefficients whatever
-        // the smoothing parameter: every operation of the band solve acts on zeros. The
-        // search is skipped: bit-identical where it ends, and the exact answer where it would
-        // not (on long all-zero columns it exhausts its step limit; see the tests).
-        let searched: Vec<usize> = (0..ys.len())
-            .filter(|&j| checked[j].is_ok() && ys[j].iter().any(|&v| v != 0.0))
-            .collect();
         let (md, val) = if error_variance < 0.0 {
             (2, 0.0)
         } else {
             (3, error_variance)
         };
+        Self::fit_each(half_order, error_variance, x, ys, |cols| {
+            gcvspl::fit_columns(half_order, x, cols, md, val)
+        })
+    }
+
+    /// The interpolating splines (error variance 0) of the columns `ys` on the knots `x`,
+    /// without the smoothing-parameter search: each at the smallest parameter the search can
+    /// reach. With error variance 0 the search minimises the residual, which falls with the
+    /// parameter until it reaches rounding noise; it stops somewhere in that noise, 1e-15 to
+    /// ~1e-12 in `p·el` on ground-reaction data, where every spline interpolates the data to
+    /// rounding. So these splines differ from [`GcvSpline::fit_columns`]' (OpenSim's) by
+    /// rounding only (tests/external_loads_window.rs measures it on a real file), for one
+    /// band decomposition instead of ~80 per column.
+    pub fn interpolating_columns(
+        half_order: usize,
+        x: &[f64],
+        ys: &[&[f64]],
+    ) -> Vec<Result<GcvSpline, ModelError>> {
+        Self::fit_each(half_order, 0.0, x, ys, |cols| {
+            gcvspl::interpolating_columns(half_order, x, cols)
+                .into_iter()
+                .map(Some)
+                .collect()
+        })
+    }
+
+    /// The splines of the columns `ys`: each column checked, the valid non-zero ones fitted
+    /// by `fit` (None: its search did not converge), the all-zero ones given zero
+    /// coefficients. All-zero data (the swing foot's GRF columns) fit to all-zero
+    /// coefficients whatever the smoothing parameter: every operation of the band solve acts
+    /// on zeros. The search is skipped: bit-identical where it ends, and the exact answer
+    /// where it would not (on long all-zero columns it exhausts its step limit; see the tests).
+    fn fit_each(
+        half_order: usize,
+        error_variance: f64,
+        x: &[f64],
+        ys: &[&[f64]],
+        fit: impl FnOnce(&[&[f64]]) -> Vec<Option<Vec<f64>>>,
+    ) -> Vec<Result<GcvSpline, ModelError>> {
+        let checked: Vec<Result<(), ModelError>> = ys
+            .iter()
+            .map(|y| Self::check(half_order, error_variance, x, y))
+            .collect();
+        let searched: Vec<usize> = (0..ys.len())
+            .filter(|&j| checked[j].is_ok() && ys[j].iter().any(|&v| v != 0.0))
+            .collect();
         let mut fitted = if searched.is_empty() {
             Vec::new()
         } else {
             let cols: Vec<&[f64]> = searched.iter().map(|&j| ys[j]).collect();
-            gcvspl::fit_columns(half_order, x, &cols, md, val)
+            fit(&cols)
         }
         .into_iter();
         let mut next_searched = searched.iter().peekable();
@@ -542,49 +577,6 @@ impl GcvSpline {
                 Ok(GcvSpline {
                     half_order,
                     error_variance,
-                    x: x.to_vec(),
-                    y: ys[j].to_vec(),
-                    coefficients,
-                })
-            })
-            .collect()
-    }
-
-    /// The interpolating splines (error variance 0) of the columns `ys` on the knots `x`,
-    /// without the smoothing-parameter search: each at the smallest parameter the search can
-    /// reach. With error variance 0 the search minimises the residual, which falls with the
-    /// parameter until it reaches rounding noise; it stops somewhere in that noise, 1e-15 to
-    /// ~1e-12 in `p·el` on ground-reaction data, where every spline interpolates the data to
-    /// rounding. So these splines differ from [`GcvSpline::fit_columns`]' (OpenSim's) by
-    /// rounding only (tests/external_loads_window.rs measures it on a real file), for one
-    /// band decomposition instead of ~80 per column.
-    pub fn interpolating_columns(
-        half_order: usize,
-        x: &[f64],
-        ys: &[&[f64]],
-    ) -> Vec<Result<GcvSpline, ModelError>> {
-        let checked: Vec<Result<(), ModelError>> = ys
-            .iter()
-            .map(|y| Self::check(half_order, 0.0, x, y))
-            .collect();
-        let nonzero: Vec<usize> = (0..ys.len())
-            .filter(|&j| checked[j].is_ok() && ys[j].iter().any(|&v| v != 0.0))
-            .collect();
-        let cols: Vec<&[f64]> = nonzero.iter().map(|&j| ys[j]).collect();
-        let mut fitted = gcvspl::interpolating_columns(half_order, x, &cols).into_iter();
-        let mut next_nonzero = nonzero.iter().peekable();
-        checked
-            .into_iter()
-            .enumerate()
-            .map(|(j, ok)| {
-                ok?;
-                let coefficients = match next_nonzero.next_if_eq(&&j) {
-                    Some(_) => fitted.next().expect("one fit per non-zero column"),
-                    None => vec![0.0; x.len()],
-                };
-                Ok(GcvSpline {
-                    half_order,
-                    error_variance: 0.0,
                     x: x.to_vec(),
                     y: ys[j].to_vec(),
                     coefficients,
