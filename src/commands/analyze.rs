@@ -205,7 +205,7 @@ fn infer_side(inputs: &TrialInputs, args: &AnalyzeArgs, row: usize) -> (Option<S
         .into_iter()
         .filter(|&s| {
             foot_of(inputs, s)
-                .and_then(|b| loads.channels.iter().position(|c| c.body == b))
+                .and_then(|b| loads.channels.iter().position(|c| c.target.body == b))
                 .map(|i| loads.force_at(i, t).norm() <= args.event_threshold)
                 .unwrap_or(false)
         })

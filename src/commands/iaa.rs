@@ -2,6 +2,7 @@
 //! reference files (`iaa.json`; `iaa_joint_moments.json` with `--joint-moments`).
 
 use std::path::PathBuf;
+use std::sync::Arc;
 
 use nalgebra::{DVector, Vector3};
 use serde_json::{json, Map, Value};
@@ -79,7 +80,8 @@ pub struct IaaProblem {
     pub kinematics: Kinematics,
     /// Actuator forces per analysed frame.
     pub forces: ActuatorForces,
-    pub loads: LoadSplines,
+    /// The measured loads, shared by the problems of one request on the same rows.
+    pub loads: Arc<LoadSplines>,
     pub settings: ContactSettings,
     /// Kinematics rows analysed.
     pub rows: Vec<usize>,
@@ -303,8 +305,8 @@ pub fn problem_sharing_loads(
     // whole-file fit there to rounding), or those of a problem on the same rows.
     let span = [times[0], times[times.len() - 1]];
     let loads = match fitted.filter(|p| p.rows == rows) {
-        Some(p) => p.loads.clone(),
-        None => LoadSplines::fit(&inputs.model, &inputs.external, span)?,
+        Some(p) => Arc::clone(&p.loads),
+        None => Arc::new(LoadSplines::fit(&inputs.model, &inputs.external, span)?),
     };
     let mut warnings = inputs.warnings.clone();
     let mut model = inputs.model.clone();
@@ -463,7 +465,7 @@ fn load_poses(problem: &IaaProblem) -> Option<Data> {
         .loads
         .channels
         .iter()
-        .any(|c| c.force_frame != 0 || c.point_frame != 0 || c.point.is_none())
+        .any(|c| c.target.force_frame != 0 || c.target.point_frame != 0 || c.point.is_none())
         .then(|| Data::new(&problem.model))
 }
 
@@ -519,17 +521,20 @@ fn contributor_names(solver: &IaaSolver) -> Vec<String> {
     solver.contributors.iter().map(|c| c.0.clone()).collect()
 }
 
-/// Solves frame `i` (an index into `problem.rows`) with `solver`; with `state_of`, at the
-/// frame state that solver has just computed (see [`IaaSolver::solve_at_state_of`]).
+/// The measured loads of a frame and their force norms (see [`frame_loads`]).
+type FrameLoads = (Vec<AppliedLoad>, Vec<f64>);
+
+/// Solves frame `i` (an index into `problem.rows`) with `solver` and the frame's `loads`;
+/// with `state_of`, at the frame state that solver has just computed (see
+/// [`IaaSolver::solve_at_state_of`]).
 fn solve_frame(
     problem: &IaaProblem,
     solver: &mut IaaSolver,
-    poses: &mut Option<Data>,
+    (loads, norms): FrameLoads,
     i: usize,
     state_of: Option<&IaaSolver>,
 ) -> Result<FrameOut, Error> {
     let r = problem.rows[i];
-    let (loads, norms) = frame_loads(problem, poses, solver.data(), r);
     let k = &problem.kinematics;
     let f = &problem.forces.values[i];
     let input = IaaFrameInput {
@@ -561,7 +566,10 @@ fn solve_range(problem: &IaaProblem, range: std::ops::Range<usize>) -> Result<Ra
     let mut solver = solver_for(problem)?;
     let mut poses = load_poses(problem);
     let frames = range
-        .map(|i| solve_frame(problem, &mut solver, &mut poses, i, None))
+        .map(|i| {
+            let loads = frame_loads(problem, &mut poses, solver.data(), problem.rows[i]);
+            solve_frame(problem, &mut solver, loads, i, None)
+        })
         .collect::<Result<_, _>>()?;
     Ok((contributor_names(&solver), frames))
 }
@@ -575,15 +583,30 @@ fn solve_range_pair(
     range: std::ops::Range<usize>,
 ) -> Result<(RangeOut, RangeOut), Error> {
     let (mut sa, mut sb) = (solver_for(a)?, solver_for(b)?);
-    let shared = sb.has_dynamics_of(&sa);
+    let same_state = sb.has_dynamics_of(&sa);
+    // One set of load splines (shared by `problem_sharing_loads`): evaluated once a frame.
+    let same_loads = Arc::ptr_eq(&a.loads, &b.loads);
     let (mut pa, mut pb) = (load_poses(a), load_poses(b));
     let (mut fa, mut fb) = (
         Vec::with_capacity(range.len()),
         Vec::with_capacity(range.len()),
     );
     for i in range {
-        fa.push(solve_frame(a, &mut sa, &mut pa, i, None)?);
-        fb.push(solve_frame(b, &mut sb, &mut pb, i, shared.then_some(&sa))?);
+        let r = a.rows[i];
+        let loads_a = frame_loads(a, &mut pa, sa.data(), r);
+        let loads_b = if same_loads {
+            loads_a.clone()
+        } else {
+            frame_loads(b, &mut pb, sb.data(), r)
+        };
+        fa.push(solve_frame(a, &mut sa, loads_a, i, None)?);
+        fb.push(solve_frame(
+            b,
+            &mut sb,
+            loads_b,
+            i,
+            same_state.then_some(&sa),
+        )?);
     }
     Ok(((contributor_names(&sa), fa), (contributor_names(&sb), fb)))
 }

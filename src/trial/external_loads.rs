@@ -67,15 +67,10 @@ impl LoadLayout {
     }
 }
 
-/// One external force, resolved against the model.
+/// One external force, resolved against the model, with its data as functions of time.
 #[derive(Debug, Clone)]
 pub struct LoadChannel {
-    pub name: String,
-    /// Body the load is applied to.
-    pub body: usize,
-    /// Bodies (0 = ground) the force/torque and the point are expressed in.
-    pub force_frame: usize,
-    pub point_frame: usize,
+    pub target: LoadTarget,
     pub force: Option<[Function; 3]>,
     pub point: Option<[Function; 3]>,
     pub torque: Option<[Function; 3]>,
@@ -85,7 +80,6 @@ pub struct LoadChannel {
 #[derive(Debug, Clone)]
 pub struct LoadSplines {
     pub channels: Vec<LoadChannel>,
-    pub time_range: [f64; 2],
 }
 
 /// One load at one instant, in ground.
@@ -187,19 +181,13 @@ impl LoadSplines {
         for (target, [force, point, torque]) in layout.targets.into_iter().zip(columns) {
             let (force, point, torque) = (next(force)?, next(point)?, next(torque)?);
             channels.push(LoadChannel {
-                name: target.name,
-                body: target.body,
-                force_frame: target.force_frame,
-                point_frame: target.point_frame,
+                target,
                 force,
                 point,
                 torque,
             });
         }
-        Ok(LoadSplines {
-            channels,
-            time_range: [time[0], time[time.len() - 1]],
-        })
+        Ok(LoadSplines { channels })
     }
 
     /// The force of channel `i` at time `t` in its own frame (norm is frame-independent).
@@ -220,19 +208,20 @@ impl LoadSplines {
         out.clear();
         force_norms.clear();
         for ch in &self.channels {
+            let at = &ch.target;
             let rot = |b: usize, v: Vector3<f64>| data.body_rotation[b] * v;
             let own = eval3(&ch.force, t);
             force_norms.push(own.norm());
-            let force = rot(ch.force_frame, own);
-            let torque = rot(ch.force_frame, eval3(&ch.torque, t));
+            let force = rot(at.force_frame, own);
+            let torque = rot(at.force_frame, eval3(&ch.torque, t));
             let point = match &ch.point {
                 Some(_) => {
-                    data.body_origin[ch.point_frame] + rot(ch.point_frame, eval3(&ch.point, t))
+                    data.body_origin[at.point_frame] + rot(at.point_frame, eval3(&ch.point, t))
                 }
-                None => data.body_origin[ch.body],
+                None => data.body_origin[at.body],
             };
             out.push(AppliedLoad {
-                body: ch.body,
+                body: at.body,
                 force,
                 point,
                 torque,
