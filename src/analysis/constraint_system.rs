@@ -131,8 +131,7 @@ impl ConstraintSystem {
 
         // Y = M⁻¹Gᵀ column by column from the few nonzeros of each row (a foot's chain).
         let mv = minv.as_slice();
-        self.y.clear();
-        self.y.resize(n * m, 0.0);
+        reset(&mut self.y, n * m);
         for i in 0..m {
             let yi = &mut self.y[i * n..(i + 1) * n];
             for (k, &gik) in self.g[i * n..(i + 1) * n].iter().enumerate() {
@@ -142,8 +141,7 @@ impl ConstraintSystem {
             }
         }
         // A = G Y, symmetrized against round-off.
-        self.a.clear();
-        self.a.resize(m * m, 0.0);
+        reset(&mut self.a, m * m);
         for j in 0..m {
             for i in 0..m {
                 self.a[j * m + i] = dot(&self.g[i * n..(i + 1) * n], &self.y[j * n..(j + 1) * n]);
@@ -156,10 +154,8 @@ impl ConstraintSystem {
                 self.a[i * m + j] = v;
             }
         }
-        self.a_inv.clear();
-        self.a_inv.resize(m * m, 0.0);
-        self.work.clear();
-        self.work.resize(m * m, 0.0);
+        reset(&mut self.a_inv, m * m);
+        reset(&mut self.work, m * m);
         if m > 0 && spd_inverse(&self.a, m, &mut self.a_inv, &mut self.work, 1e-12).is_err() {
             let which: Vec<String> = self
                 .rows

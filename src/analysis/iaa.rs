@@ -259,7 +259,7 @@ impl<'m> IaaSolver<'m> {
         time: f64,
     ) -> Result<IaaFrame, InputError> {
         debug_assert!(self.has_dynamics_of(other));
-        if other.state == state_bits(input.q, input.u) {
+        if is_state(&other.state, input.q, input.u) {
             self.data.copy_state_from(&other.data);
             self.velocity.copy_from(&other.velocity);
             self.gravity.copy_from(&other.gravity);
@@ -290,7 +290,7 @@ impl<'m> IaaSolver<'m> {
             )
             .with_hint("check the model's masses and inertias")
         })?;
-        self.state = state_bits(q, u);
+        self.state.extend(q.iter().chain(u).map(|x| x.to_bits()));
         Ok(())
     }
 
@@ -486,9 +486,13 @@ impl<'m> IaaSolver<'m> {
     }
 }
 
-/// The bit patterns of (q, u).
-fn state_bits(q: &[f64], u: &[f64]) -> Vec<u64> {
-    q.iter().chain(u).map(|x| x.to_bits()).collect()
+/// Whether `state` holds the bit patterns of (q, u).
+fn is_state(state: &[u64], q: &[f64], u: &[f64]) -> bool {
+    state.len() == q.len() + u.len()
+        && state
+            .iter()
+            .zip(q.iter().chain(u))
+            .all(|(&s, x)| s == x.to_bits())
 }
 
 /// Jacobian of the whole-body COM and its velocity term: a_com = J·u̇ + c.
