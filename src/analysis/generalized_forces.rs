@@ -3,6 +3,7 @@
 
 use nalgebra::{DMatrix, Vector3};
 
+use crate::dynamics::data::common_root;
 use crate::dynamics::spatial::{force_at_point, spatial, SpatialForce};
 use crate::dynamics::Data;
 use crate::geometry::{path_geometry, PathScratch};
@@ -88,12 +89,7 @@ pub fn actuator_coordinates(model: &Model, data: &Data, a: usize) -> Vec<usize> 
         let chains: Vec<&Vec<usize>> = bodies.iter().map(|&b| &data.body_coordinates[b]).collect();
         let common = chains
             .iter()
-            .map(|c| {
-                c.iter()
-                    .zip(chains[0].iter())
-                    .take_while(|(x, y)| x == y)
-                    .count()
-            })
+            .map(|c| common_root(c, chains[0]))
             .min()
             .unwrap_or(0);
         chains

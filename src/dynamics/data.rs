@@ -71,6 +71,12 @@ pub struct Data {
     pub tau: DVector<f64>,
 }
 
+/// The length of the common root part of two chains of coordinates (each from the root down):
+/// the coordinates that move both.
+pub fn common_root(a: &[usize], b: &[usize]) -> usize {
+    a.iter().zip(b).take_while(|(x, y)| x == y).count()
+}
+
 impl Data {
     /// Copies the state-dependent contents (poses, velocities, inertias, the mass matrix and
     /// the scratch) of `other`, a workspace of a model with the same bodies, joints and
@@ -146,11 +152,7 @@ impl Data {
         let mut chain_common = vec![0; nq * nq];
         for r in 0..nq {
             for c in 0..nq {
-                chain_common[r * nq + c] = coordinate_chain[r]
-                    .iter()
-                    .zip(&coordinate_chain[c])
-                    .take_while(|(a, b)| a == b)
-                    .count();
+                chain_common[r * nq + c] = common_root(&coordinate_chain[r], &coordinate_chain[c]);
             }
         }
         Data {

@@ -15,7 +15,7 @@
 
 use nalgebra::Vector3;
 
-use crate::dynamics::data::Data;
+use crate::dynamics::data::{common_root, Data};
 use crate::dynamics::spatial::{force_at_point, point_velocity};
 use crate::model::path::{GeometryPath, PathPointKind};
 use crate::model::Model;
@@ -155,11 +155,7 @@ pub fn path_geometry(
                 &data.body_coordinates[a.body],
                 &data.body_coordinates[b.body],
             );
-            let common = chain_a
-                .iter()
-                .zip(chain_b)
-                .take_while(|(x, y)| x == y)
-                .count();
+            let common = common_root(chain_a, chain_b);
             add_point_force(data, &chain_a[common..], e, &a.position, g);
             add_point_force(data, &chain_b[common..], -e, &b.position, g);
             if let Some((c, dpdq)) = a.moving {
