@@ -189,9 +189,10 @@ pub struct EventsJson {
     pub hysteresis_n: Option<f64>,
 }
 
-/// The options of an induced position analysis (JSON body fields, or the multipart `options` part).
-#[derive(Debug, Clone, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
+/// The options of an induced position analysis, gathered from where a request gives them
+/// (the JSON body's fields, or the multipart `options` part: both keep their own field lists,
+/// since serde's `flatten` does not combine with `deny_unknown_fields`).
+#[derive(Debug, Clone, Default)]
 pub struct PositionsOptions {
     pub contact: Option<ContactJson>,
     pub interval: Option<IntervalJson>,
