@@ -17,14 +17,13 @@ fn percentile(sorted: &[f64], p: f64) -> f64 {
     sorted[i]
 }
 
-fn bench(
-    name: &str,
-    url: &str,
-    body: Vec<u8>,
-    n_latency: usize,
-    n_throughput: usize,
-    clients: usize,
-) {
+/// Concurrent clients of the throughput run.
+const CLIENTS: usize = 2;
+
+/// `n_latency` sequential requests, then `2 * n_latency` from `CLIENTS` clients at once.
+fn bench(name: &str, url: &str, req: &serde_json::Value, n_latency: usize) {
+    let body = serde_json::to_vec(req).unwrap();
+    let (n_throughput, clients) = (2 * n_latency, CLIENTS);
     // With GAITDECOMP_BENCH_BODIES=<dir>, the request bodies are written there instead (for
     // tools/bench/profile_request.sh).
     if let Ok(dir) = std::env::var("GAITDECOMP_BENCH_BODIES") {
@@ -84,32 +83,34 @@ fn bench(
     );
 }
 
-#[test]
-#[ignore]
-fn service_latency_and_throughput() {
-    let server = start(|c| {
+/// A server as deployed (one worker per core), with room for the throughput run.
+fn bench_server(models_dir: Option<std::path::PathBuf>) -> gaitdecomp::service::Server {
+    start(|c| {
         c.workers = gaitdecomp::service::config::default_workers();
         c.queue = 64;
         c.deadline = Duration::from_secs(120);
-    });
+        c.models_dir = models_dir;
+    })
+}
+
+#[test]
+#[ignore]
+fn service_latency_and_throughput() {
+    let server = bench_server(None);
     let url = format!("{}/v1/induced-positions", server.url());
     let mut req = standing_request(100, Some(20.0));
     bench(
         "built-in model, 100 frames, 42 muscles, values at t1 (default)",
         &url,
-        serde_json::to_vec(&req).unwrap(),
+        &req,
         60,
-        120,
-        2,
     );
     req["time_series"] = json!(true);
     bench(
         "built-in model, 100 frames, 42 muscles, with time_series",
         &url,
-        serde_json::to_vec(&req).unwrap(),
+        &req,
         60,
-        120,
-        2,
     );
     // The built-in model's swing fixture (toe-off onwards, weld contact on the stance foot),
     // 100 frames of it.
@@ -125,19 +126,15 @@ fn service_latency_and_throughput() {
     bench(
         "built-in model swing fixture, 100 frames (0-0.099 s), values at t1 (default)",
         &url,
-        serde_json::to_vec(&swing).unwrap(),
+        &swing,
         60,
-        120,
-        2,
     );
     swing["time_series"] = json!(true);
     bench(
         "built-in model swing fixture, 100 frames, with time_series",
         &url,
-        serde_json::to_vec(&swing).unwrap(),
+        &swing,
         60,
-        120,
-        2,
     );
     let Some(shared) = common::shared_dir() else {
         return;
@@ -165,10 +162,8 @@ fn service_latency_and_throughput() {
             time[i1]
         ),
         &url,
-        serde_json::to_vec(&req).unwrap(),
+        &req,
         30,
-        60,
-        2,
     );
     // The CMC trial has 54 frames over the swing; the same swing on 100 frames (the CMC
     // states and forces interpolated linearly onto 100 equally spaced times) costs what a
@@ -186,10 +181,8 @@ fn service_latency_and_throughput() {
     bench(
         &format!("gait2354, 100 frames ({t0:.3}-{t1:.3} s, CMC resampled), inline model"),
         &url,
-        serde_json::to_vec(&req).unwrap(),
+        &req,
         30,
-        60,
-        2,
     );
     drop(server);
     // The same request with the model registered at start (`--models-dir`): a lab that sends
@@ -205,21 +198,14 @@ fn service_latency_and_throughput() {
         dir.join("gait2354_subject01.actuators.xml"),
     )
     .unwrap();
-    let server = start(|c| {
-        c.workers = gaitdecomp::service::config::default_workers();
-        c.queue = 64;
-        c.deadline = Duration::from_secs(120);
-        c.models_dir = Some(dir.clone());
-    });
+    let server = bench_server(Some(dir));
     let url = format!("{}/v1/induced-positions", server.url());
     req["model"] = json!({"id": "gait2354_subject01"});
     bench(
         &format!("gait2354, 100 frames ({t0:.3}-{t1:.3} s, CMC resampled), registered model"),
         &url,
-        serde_json::to_vec(&req).unwrap(),
+        &req,
         30,
-        60,
-        2,
     );
 }
 

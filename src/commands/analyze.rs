@@ -451,7 +451,7 @@ fn decomposition_json(
         }),
     );
     // A series as a JSON array of frames, built directly (not through Vec<Vec<f64>> and
-    // `to_value`: with time series, that was a quarter of the answer's cost).
+    // `to_value`).
     let series = |s: &FrameSeries| -> Value {
         Value::Array(
             s.frames()
