@@ -7,13 +7,15 @@
 #   tools/bench/profile_request.sh [PATTERN]
 #
 # PATTERN picks the benchmark request by its file name (default: the gait2354 100-frame swing
-# with the model inline; needs ../shared). Needs valgrind and curl.
+# with the model inline; needs ../shared). GAITDECOMP_BIN profiles another build of the server
+# (an older commit's, say) on the same request. Needs valgrind and curl.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 pattern="${1:-gait2354--100-frames*inline-model}"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 cargo build --release --quiet
+bin="${GAITDECOMP_BIN:-target/release/gaitdecomp}"
 GAITDECOMP_BENCH_BODIES="$work" cargo test --release --quiet --test service_bench -- --ignored --nocapture >/dev/null
 body="$(ls "$work"/$pattern.json 2>/dev/null | head -1 || true)"
 if [ -z "$body" ]; then
@@ -24,7 +26,7 @@ fi
 route=induced-positions
 port=18187
 valgrind --tool=callgrind --callgrind-out-file="$work/cg.out" \
-    target/release/gaitdecomp serve --listen "127.0.0.1:$port" --workers 1 >"$work/serve.log" 2>&1 &
+    "$bin" serve --listen "127.0.0.1:$port" --workers 1 >"$work/serve.log" 2>&1 &
 pid=$!
 for _ in $(seq 1 150); do
     curl -sf "http://127.0.0.1:$port/healthz" >/dev/null && break
