@@ -544,14 +544,16 @@ fn trial_form(
 }
 
 /// POSTs and returns (status, the body's bytes).
-fn post_bytes(r: reqwest::blocking::RequestBuilder) -> (u16, Vec<u8>) {
+/// Sends the request; asserts a 200 (showing the body otherwise) and returns the answer's bytes
+/// and JSON.
+fn post_ok(r: reqwest::blocking::RequestBuilder) -> (Vec<u8>, Value) {
     let r = r.send().expect("request");
     let status = r.status().as_u16();
-    (status, r.bytes().unwrap().to_vec())
-}
-
-fn json_of(b: &[u8]) -> Value {
-    serde_json::from_slice(b).unwrap_or_else(|e| panic!("{e}: {}", String::from_utf8_lossy(b)))
+    let bytes = r.bytes().unwrap().to_vec();
+    assert_eq!(status, 200, "{}", String::from_utf8_lossy(&bytes));
+    let doc = serde_json::from_slice(&bytes)
+        .unwrap_or_else(|e| panic!("{e}: {}", String::from_utf8_lossy(&bytes)));
+    (bytes, doc)
 }
 
 #[test]
@@ -569,14 +571,12 @@ fn default_swing_induced_accelerations_multipart_equals_json_and_the_cli_bit_for
     let mut req = default_swing_request(&files, &act);
     req["contact"] = json!({"model": "weld", "bodies": ["calcn_l"]});
     req["interval"] = json!({"from_s": 0.02, "to_s": 0.08});
-    let (s, json_body) = post_bytes(
+    let (json_body, json_doc) = post_ok(
         client()
             .post(&url)
             .header("content-type", "application/json")
             .body(req.to_string()),
     );
-    assert_eq!(s, 200, "{}", String::from_utf8_lossy(&json_body));
-    let json_doc = json_of(&json_body);
     assert_eq!(json_doc["frames"].as_array().unwrap().len(), 61);
     assert_eq!(
         numbers(&json_doc),
@@ -589,7 +589,7 @@ fn default_swing_induced_accelerations_multipart_equals_json_and_the_cli_bit_for
         "contact": {"model": "weld", "bodies": ["calcn_l"]},
         "interval": {"from_s": 0.02, "to_s": 0.08},
     });
-    let (s, mp_body) = post_bytes(client().post(&url).multipart(trial_form(
+    let (mp_body, mp_doc) = post_ok(client().post(&url).multipart(trial_form(
         &options,
         &files,
         Some(&act),
@@ -597,8 +597,6 @@ fn default_swing_induced_accelerations_multipart_equals_json_and_the_cli_bit_for
         true,
         true,
     )));
-    assert_eq!(s, 200, "{}", String::from_utf8_lossy(&mp_body));
-    let mp_doc = json_of(&mp_body);
     assert_eq!(
         numbers(&mp_doc),
         numbers(&cli),
@@ -622,7 +620,7 @@ fn default_swing_induced_accelerations_multipart_equals_json_and_the_cli_bit_for
     let mut options = options.clone();
     options.as_object_mut().unwrap().remove("model_id");
     options["joint_moments"] = json!(true);
-    let (s, body) = post_bytes(client().post(&url).multipart(trial_form(
+    let (_, doc) = post_ok(client().post(&url).multipart(trial_form(
         &options,
         &files,
         Some(&act),
@@ -630,8 +628,6 @@ fn default_swing_induced_accelerations_multipart_equals_json_and_the_cli_bit_for
         true,
         false,
     )));
-    assert_eq!(s, 200, "{}", String::from_utf8_lossy(&body));
-    let doc = json_of(&body);
     assert_eq!(doc["variant"], "joint_moments");
     assert_eq!(doc["computed_by"]["model_id"], "inline");
     assert_eq!(numbers(&doc), numbers(&cli_jm));
@@ -679,7 +675,7 @@ fn shared_gait2354_induced_accelerations_json_and_multipart_equal_the_cli() {
         "JSON route differs from the CLI on gait2354"
     );
     let options = json!({"interval": {"from_s": 0.83, "to_s": 0.95}});
-    let (s, b) = post_bytes(client().post(&url).multipart(trial_form(
+    let (_, mp) = post_ok(client().post(&url).multipart(trial_form(
         &options,
         &files,
         Some(&act),
@@ -687,8 +683,6 @@ fn shared_gait2354_induced_accelerations_json_and_multipart_equal_the_cli() {
         true,
         true,
     )));
-    assert_eq!(s, 200, "{}", String::from_utf8_lossy(&b));
-    let mp = json_of(&b);
     assert_eq!(
         numbers(&mp),
         numbers(&cli),
@@ -768,7 +762,7 @@ fn coordinates_only_requests_are_filtered_as_the_cli_filters() {
         if let Some(f) = &filter {
             options["filter"] = f.clone();
         }
-        let (s, b) = post_bytes(client().post(&iaa_url).multipart(trial_form(
+        let (_, doc) = post_ok(client().post(&iaa_url).multipart(trial_form(
             &options,
             &files,
             Some(&act),
@@ -776,9 +770,8 @@ fn coordinates_only_requests_are_filtered_as_the_cli_filters() {
             false,
             true,
         )));
-        assert_eq!(s, 200, "{}", String::from_utf8_lossy(&b));
         assert_eq!(
-            numbers(&json_of(&b)),
+            numbers(&doc),
             numbers(&cli_iaa),
             "{filter:?}: induced accelerations (multipart) differ from the CLI"
         );
@@ -859,7 +852,7 @@ fn shared_gait2354_ik_motion_is_filtered_as_the_cli_filters() {
             "{filter}: JSON route differs from the CLI on the IK motion"
         );
         let options = json!({"interval": {"from_s": 0.85, "to_s": 0.95}, "filter": filter});
-        let (s, b) = post_bytes(client().post(&url).multipart(trial_form(
+        let (_, doc) = post_ok(client().post(&url).multipart(trial_form(
             &options,
             &files,
             Some(&act),
@@ -867,9 +860,8 @@ fn shared_gait2354_ik_motion_is_filtered_as_the_cli_filters() {
             false,
             true,
         )));
-        assert_eq!(s, 200, "{}", String::from_utf8_lossy(&b));
         assert_eq!(
-            numbers(&json_of(&b)),
+            numbers(&doc),
             numbers(&cli),
             "{filter}: multipart route differs from the CLI on the IK motion"
         );
