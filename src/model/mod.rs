@@ -6,6 +6,7 @@ pub mod function;
 pub mod load;
 pub mod path;
 pub mod types;
+pub mod wrap;
 pub mod xml;
 
 pub use error::{ModelError, ModelErrorKind};
