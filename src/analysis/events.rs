@@ -1,6 +1,8 @@
 //! Gait events from the data: toe-off and heel strike of a foot from its vertical ground
-//! reaction (threshold crossings with hysteresis), peak knee flexion in swing from kinematics.
+//! reaction (threshold crossings with hysteresis), peak knee flexion in swing from kinematics
+//! (in the model's own sign of knee flexion: see [`crate::analysis::conventions`]).
 
+use crate::analysis::conventions::FlexionSign;
 use crate::error::InputError;
 
 /// A foot's contact transitions found in a vertical-force series.
@@ -58,12 +60,16 @@ pub enum EndEvent {
 
 /// Chooses the first swing (toe-off → next heel strike) that overlaps the kinematics and the
 /// interval within it: t0 = the first kinematics row at or after toe-off (the first row when
-/// toe-off precedes the kinematics); t1 = the row of peak knee flexion (minimum `knee`, OpenSim
-/// knee flexion being negative) before the next heel strike, or the last row before heel strike.
+/// toe-off precedes the kinematics); t1 = the row of peak knee flexion before the next heel
+/// strike, or the last row before heel strike. `knee`: the knee angle at the kinematics rows and
+/// the model's sign of knee flexion — peak flexion is the **maximum** of the knee angle when
+/// flexion is positive (Rajagopal, LaiUhlrich), the **minimum** when it is negative (gait2354,
+/// gait2392, gait10dof); the first such row when several are equal. When that sign was assumed
+/// (the coordinate's range did not tell), the swing's notes say so.
 pub fn find_swing(
     events: &ContactEvents,
     kin_time: &[f64],
-    knee: Option<&[f64]>,
+    knee: Option<(&[f64], &FlexionSign)>,
     end: EndEvent,
     side: &str,
 ) -> Result<Swing, InputError> {
@@ -99,18 +105,14 @@ pub fn find_swing(
         let end_row = match end {
             EndEvent::HeelStrike => last_row,
             EndEvent::PeakKneeFlexion => {
-                let q = knee.ok_or_else(|| {
+                let (q, flexion) = knee.ok_or_else(|| {
                     InputError::new("unknown-coordinate", format!("peak knee flexion needs the coordinate knee_angle_{side}, which the model lacks")).with_hint("end the interval at heel-strike or give --from/--to")
                 })?;
-                let mut best = start_row;
-                for r in start_row..=last_row {
-                    if q[r] < q[best] {
-                        best = r;
-                    }
-                }
+                let best = peak_flexion_row(q, start_row, last_row, flexion);
                 if best == start_row {
-                    return Err(InputError::new("event-not-found", format!("peak knee flexion of the {side} swing not found: knee flexion does not increase after toe-off at {to} s")));
+                    return Err(InputError::new("event-not-found", format!("peak knee flexion of the {side} swing not found: knee flexion does not increase after toe-off at {to} s ({})", flexion.convention())));
                 }
+                notes.extend(flexion.note());
                 best
             }
         };
@@ -128,6 +130,17 @@ pub fn find_swing(
         format!("no swing of the {side} foot overlaps the kinematics [{k0}, {k1}] s (toe-offs at {:?} s, heel strikes at {:?} s)", events.toe_off, events.heel_strike),
     )
     .with_hint("analyse the other side or give the interval with --from/--to"))
+}
+
+/// The first row of `first..=last` where `q` is furthest in flexion (by `flexion`'s sign).
+pub fn peak_flexion_row(q: &[f64], first: usize, last: usize, flexion: &FlexionSign) -> usize {
+    let mut best = first;
+    for r in first..=last {
+        if flexion.more_flexed(q[r], q[best]) {
+            best = r;
+        }
+    }
+    best
 }
 
 #[cfg(test)]

@@ -2,29 +2,45 @@
 //! reserves/residuals, anatomical groups per limb (swing vs stance), trunk, uni- vs biarticular,
 //! and caller-defined groups.
 //!
-//! The anatomical mapping works by muscle name on OpenSim's gait models (gait2392, gait2354,
-//! gait10dof18musc and the models derived from them): the side suffix (`_r`, `_l`) is removed
-//! and the base name is looked up in [`ANATOMICAL_GROUPS`]. A caller can replace the member
-//! list of any group or add groups of its own.
+//! The anatomical mapping works by muscle name on OpenSim's gait models — the legacy ones
+//! (gait2392, gait2354, gait10dof18musc and the models derived from them) and the current ones
+//! (Rajagopal2015/2016, LaiUhlrich2022, which share the Rajagopal model's 80 muscle names): the
+//! side suffix (`_r`, `_l`) is removed and the base name is looked up in [`ANATOMICAL_GROUPS`].
+//! The two naming schemes do not overlap (`vas_int` vs `vasint`, `sar` vs `sart`, …), so the
+//! Rajagopal names change nothing for the legacy models. A caller can replace the member list of
+//! any group or add groups of its own.
 
 use std::collections::BTreeMap;
 
 /// Anatomical groups and the base muscle names (side suffix removed) that belong to each, as
-/// named in OpenSim's gait models.
+/// named in OpenSim's gait models: in each list the legacy names (gait2392, gait2354,
+/// gait10dof18musc) come first, then the Rajagopal2015/2016 and LaiUhlrich2022 names (the member
+/// lists of the OpenSim-based `rajagopal2016_walk/induced_positions.json`); the names both share
+/// (semimem, semiten, iliacus, psoas, soleus, grac, tfl) are listed once.
 pub const ANATOMICAL_GROUPS: &[(&str, &[&str])] = &[
-    ("vasti", &["vas_int", "vas_med", "vas_lat", "vasti"]),
-    ("rectus_femoris", &["rect_fem"]),
+    (
+        "vasti",
+        &[
+            "vas_int", "vas_med", "vas_lat", "vasti", "vasint", "vaslat", "vasmed",
+        ],
+    ),
+    ("rectus_femoris", &["rect_fem", "recfem"]),
     (
         "hamstrings_biarticular",
-        &["bifemlh", "semimem", "semiten", "hamstrings"],
+        &["bifemlh", "semimem", "semiten", "hamstrings", "bflh"],
     ),
-    ("biceps_femoris_short_head", &["bifemsh"]),
+    ("biceps_femoris_short_head", &["bifemsh", "bfsh"]),
     ("iliopsoas", &["iliacus", "psoas", "iliopsoas"]),
-    ("gastrocnemius", &["med_gas", "lat_gas", "gastroc", "gas"]),
+    (
+        "gastrocnemius",
+        &["med_gas", "lat_gas", "gastroc", "gas", "gaslat", "gasmed"],
+    ),
     ("soleus", &["soleus"]),
     (
         "dorsiflexors",
-        &["tib_ant", "ext_dig", "ext_hal", "per_tert"],
+        &[
+            "tib_ant", "ext_dig", "ext_hal", "per_tert", "edl", "ehl", "tibant",
+        ],
     ),
     (
         "gluteus_medius_minimus",
@@ -37,28 +53,62 @@ pub const ANATOMICAL_GROUPS: &[(&str, &[&str])] = &[
             "glut_min3",
             "glut_med",
             "glut_min",
+            "glmed1",
+            "glmed2",
+            "glmed3",
+            "glmin1",
+            "glmin2",
+            "glmin3",
         ],
     ),
     (
         "gluteus_maximus",
-        &["glut_max1", "glut_max2", "glut_max3", "glut_max"],
+        &[
+            "glut_max1",
+            "glut_max2",
+            "glut_max3",
+            "glut_max",
+            "glmax1",
+            "glmax2",
+            "glmax3",
+        ],
     ),
     (
         "adductors",
         &[
-            "add_mag1", "add_mag2", "add_mag3", "add_long", "add_brev", "add_mag", "pect", "grac",
+            "add_mag1",
+            "add_mag2",
+            "add_mag3",
+            "add_long",
+            "add_brev",
+            "add_mag",
+            "pect",
+            "grac",
+            "addbrev",
+            "addlong",
+            "addmagDist",
+            "addmagIsch",
+            "addmagMid",
+            "addmagProx",
         ],
     ),
-    ("sartorius", &["sar"]),
+    ("sartorius", &["sar", "sart"]),
     ("tensor_fasciae_latae", &["tfl"]),
     (
         "plantarflexors_other",
-        &["tib_post", "flex_dig", "flex_hal", "per_brev", "per_long"],
+        &[
+            "tib_post", "flex_dig", "flex_hal", "per_brev", "per_long", "fdl", "fhl", "perbrev",
+            "perlong", "tibpost",
+        ],
     ),
-    ("hip_external_rotators", &["quad_fem", "gem", "peri"]),
+    (
+        "hip_external_rotators",
+        &["quad_fem", "gem", "peri", "piri"],
+    ),
 ];
 
-/// Trunk muscles: in neither limb group.
+/// Trunk muscles (gait2392, gait2354): in neither limb group. Rajagopal2016 and LaiUhlrich2022
+/// have none (their lumbar coordinates are driven by coordinate actuators).
 pub const TRUNK_MUSCLES: &[&str] = &["ercspn", "intobl", "extobl"];
 
 /// A side of the body.
@@ -192,14 +242,13 @@ pub fn muscle_groups(
         }
     }
     let is_trunk = |m: &MuscleInfo| TRUNK_MUSCLES.contains(&base_name(&m.name));
+    // the swing biarticular hamstrings, then the short head (each in model order), as the
+    // OpenSim-based references list them (bflh, semimem, semiten, bfsh in Rajagopal)
     push(
         "hamstrings_incl_bifemsh_swing",
-        muscles
+        ["hamstrings_biarticular", "biceps_femoris_short_head"]
             .iter()
-            .filter(|m| {
-                in_group(m, "hamstrings_biarticular", swing)
-                    || in_group(m, "biceps_femoris_short_head", swing)
-            })
+            .flat_map(|g| muscles.iter().filter(move |m| in_group(m, g, swing)))
             .map(|m| m.name.clone())
             .collect(),
     );
@@ -265,5 +314,47 @@ pub fn joint_class(joint: &str) -> Option<&'static str> {
         Some("back")
     } else {
         None
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_base_name_is_in_one_group() {
+        let mut seen = BTreeMap::new();
+        for (g, members) in ANATOMICAL_GROUPS {
+            for m in *members {
+                if let Some(other) = seen.insert(*m, *g) {
+                    panic!("{m} is in {other} and {g}");
+                }
+            }
+        }
+        for t in TRUNK_MUSCLES {
+            assert!(!seen.contains_key(t), "trunk muscle {t} in a limb group");
+        }
+    }
+
+    #[test]
+    fn rajagopal_and_legacy_names_of_the_same_group() {
+        let none = GroupOverrides::default();
+        for (legacy, rajagopal, group) in [
+            ("vas_lat", "vaslat", "vasti"),
+            ("rect_fem", "recfem", "rectus_femoris"),
+            ("bifemlh", "bflh", "hamstrings_biarticular"),
+            ("bifemsh", "bfsh", "biceps_femoris_short_head"),
+            ("med_gas", "gasmed", "gastrocnemius"),
+            ("tib_ant", "tibant", "dorsiflexors"),
+            ("glut_med1", "glmed1", "gluteus_medius_minimus"),
+            ("glut_max3", "glmax3", "gluteus_maximus"),
+            ("add_long", "addmagIsch", "adductors"),
+            ("sar", "sart", "sartorius"),
+            ("tib_post", "perlong", "plantarflexors_other"),
+            ("peri", "piri", "hip_external_rotators"),
+        ] {
+            assert_eq!(anatomical_group(legacy, &none).as_deref(), Some(group));
+            assert_eq!(anatomical_group(rajagopal, &none).as_deref(), Some(group));
+        }
     }
 }

@@ -2,6 +2,7 @@
 
 mod constraint_system;
 pub mod contact;
+pub mod conventions;
 pub mod events;
 pub mod generalized_forces;
 pub mod groups;

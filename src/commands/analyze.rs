@@ -9,6 +9,7 @@ use std::path::PathBuf;
 use nalgebra::DMatrix;
 use serde_json::{json, Map, Value};
 
+use crate::analysis::conventions::{flexion_sign, flexion_sign_of, FlexionSign};
 use crate::analysis::events::{contact_events, find_swing, EndEvent, Swing};
 use crate::analysis::generalized_forces::actuator_columns;
 use crate::analysis::groups::{joint_class, muscle_groups, GroupOverrides, MuscleInfo, Side};
@@ -146,11 +147,13 @@ fn choose_rows(inputs: &TrialInputs, args: &AnalyzeArgs) -> Result<Chosen, Error
             })?;
             let events = contact_events(&t, &fy, args.event_threshold, args.event_hysteresis);
             let knee_name = format!("knee_angle_{}", side.letter());
-            let knee_col: Option<Vec<f64>> = inputs
-                .model
-                .coordinate_index(&knee_name)
-                .map(|k| kin.q.iter().map(|row| row[k]).collect());
-            let swing = find_swing(&events, &kin.time, knee_col.as_deref(), *end, side.letter())?;
+            let knee_col: Option<(Vec<f64>, FlexionSign)> =
+                inputs.model.coordinate_index(&knee_name).and_then(|k| {
+                    let flexion = flexion_sign(&inputs.model, k)?;
+                    Some((kin.q.iter().map(|row| row[k]).collect(), flexion))
+                });
+            let knee = knee_col.as_ref().map(|(q, f)| (q.as_slice(), f));
+            let swing = find_swing(&events, &kin.time, knee, *end, side.letter())?;
             Ok(Chosen {
                 rows: strided(swing.start_row, swing.end_row),
                 swing: Some(swing),
@@ -809,7 +812,10 @@ pub fn analyze(
                 args.event_threshold + args.event_hysteresis,
                 match args.interval {
                     Interval::Events { end: EndEvent::HeelStrike } => "last kinematics frame before the next heel strike".to_string(),
-                    _ => format!("frame of minimum knee_angle_{} (peak knee flexion) before the next heel strike", side.map(|s| s.letter()).unwrap_or("?")),
+                    _ => match focus_names.first().and_then(|k| flexion_sign_of(m, k)) {
+                        Some(f) => format!("frame of {} {} (peak knee flexion; in this model {}) before the next heel strike", f.peak_word(), f.coordinate, f.convention()),
+                        None => "frame of peak knee flexion before the next heel strike".to_string(),
+                    },
                 }
             )),
         );
@@ -830,7 +836,8 @@ pub fn analyze(
     );
     doc.insert("warnings".into(), json!(warnings));
     let document = Value::Object(doc);
-    let summary = summary_text(&document, side, &focus_names);
+    let knee_flexion = focus_names.first().and_then(|k| flexion_sign_of(m, k));
+    let summary = summary_text(&document, side, &focus_names, knee_flexion.as_ref());
     Ok(AnalyzeOutput {
         document,
         summary,
@@ -838,8 +845,14 @@ pub fn analyze(
     })
 }
 
-/// The paper's Fig. 1 terms for the swing knee, as text.
-fn summary_text(doc: &Value, side: Option<Side>, focus: &[String]) -> String {
+/// The paper's Fig. 1 terms for the swing knee, as text: each value in the model's sign with the
+/// movement it is in words ("flexion"/"extension", by the model's convention, stated once).
+fn summary_text(
+    doc: &Value,
+    side: Option<Side>,
+    focus: &[String],
+    flexion: Option<&FlexionSign>,
+) -> String {
     let Some(s) = side else {
         return "no swing side: pass --side r|l for the paper-style summary".to_string();
     };
@@ -850,9 +863,9 @@ fn summary_text(doc: &Value, side: Option<Side>, focus: &[String]) -> String {
     } else {
         &doc["grouped_at_t1"][knee]
     };
-    if g.is_null() {
+    let Some(flexion) = flexion.filter(|_| !g.is_null()) else {
         return format!("{knee} not in the model: no summary");
-    }
+    };
     let k = doc["coordinates"]
         .as_array()
         .and_then(|a| a.iter().position(|c| c == knee.as_str()));
@@ -861,15 +874,26 @@ fn summary_text(doc: &Value, side: Option<Side>, focus: &[String]) -> String {
         .unwrap_or(f64::NAN);
     let get = |name: &str| g[name].as_f64();
     let line = |label: &str, v: Option<f64>| {
-        v.map(|v| format!("  {label:38} {v:8.2}°\n"))
-            .unwrap_or_default()
+        v.map(|v| {
+            // no movement named for what prints as 0.00
+            let word = match flexion.movement_of(v) {
+                Some(w) if (v * 100.0).round() != 0.0 => format!(" ({w})"),
+                _ => String::new(),
+            };
+            format!("  {label:38} {v:+8.2}°{word}\n")
+        })
+        .unwrap_or_default()
     };
     let mut out = format!(
-        "Induced knee motion, {} side swing, {:.3}–{:.3} s (OpenSim signs: negative = flexion)\n",
+        "Induced knee motion, {} side swing, {:.3}–{:.3} s; in this model {}\n",
         s.letter(),
         doc["method"]["t0_s"].as_f64().unwrap_or(f64::NAN),
-        doc["method"]["t1_s"].as_f64().unwrap_or(f64::NAN)
+        doc["method"]["t1_s"].as_f64().unwrap_or(f64::NAN),
+        flexion.convention()
     );
+    if let Some(note) = flexion.note() {
+        out += &format!("  note: {note}\n");
+    }
     out += &line("knee angle at t0", Some(q0));
     out += &line("knee angle at t1", get("observed_change").map(|d| q0 + d));
     out += &line(
