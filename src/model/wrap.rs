@@ -5,17 +5,29 @@
 
 use nalgebra::Vector3;
 
+use crate::model::error::{ModelError, ModelErrorKind};
 use crate::model::types::Transform;
+use crate::model::xml;
 
 /// The surface of a wrap object, in the wrap object's own frame (OpenSim's conventions: a
 /// cylinder's axis is its frame's z axis, centred on the origin; a torus lies in the xy plane).
 #[derive(Debug, Clone, PartialEq)]
 pub enum WrapShape {
-    Cylinder { radius: f64, length: f64 },
-    Sphere { radius: f64 },
+    Cylinder {
+        radius: f64,
+        length: f64,
+    },
+    Sphere {
+        radius: f64,
+    },
     /// Semi-axes along the frame's x, y, z (OpenSim's `dimensions`).
-    Ellipsoid { dimensions: Vector3<f64> },
-    Torus { inner_radius: f64, outer_radius: f64 },
+    Ellipsoid {
+        dimensions: Vector3<f64>,
+    },
+    Torus {
+        inner_radius: f64,
+        outer_radius: f64,
+    },
 }
 
 /// OpenSim's `quadrant` property: the side of the object a path may wrap over.
@@ -24,7 +36,10 @@ pub enum Quadrant {
     All,
     /// Only the half-space where coordinate `axis` (0 = x, 1 = y, 2 = z) of the wrap frame has
     /// this sign.
-    Half { axis: usize, positive: bool },
+    Half {
+        axis: usize,
+        positive: bool,
+    },
 }
 
 /// A wrap object fixed to a body.
@@ -48,6 +63,124 @@ pub enum WrapMethod {
     Hybrid,
     Midpoint,
     Axial,
+}
+
+impl WrapMethod {
+    /// OpenSim's spellings (`PathWrap::extendConnectToModel`): `hybrid`/`Hybrid`/`HYBRID`,
+    /// the same for midpoint and axial, and `Unassigned` (= hybrid).
+    pub fn parse(text: &str) -> Result<WrapMethod, String> {
+        match text.trim() {
+            "hybrid" | "Hybrid" | "HYBRID" | "Unassigned" => Ok(WrapMethod::Hybrid),
+            "midpoint" | "Midpoint" | "MIDPOINT" => Ok(WrapMethod::Midpoint),
+            "axial" | "Axial" | "AXIAL" => Ok(WrapMethod::Axial),
+            other => Err(format!(
+                "wrap method '{other}' is not one of hybrid, midpoint, axial"
+            )),
+        }
+    }
+}
+
+/// Reads a `<WrapCylinder>`, `<WrapSphere>`, `<WrapEllipsoid>` or `<WrapTorus>` element of a
+/// body's WrapObjectSet, with OpenSim 4.6's defaults for absent properties (`active` true,
+/// `xyz_body_rotation` and `translation` zero, `quadrant` all; cylinder radius 1 and length 1,
+/// sphere radius 0.05, ellipsoid dimensions 0.05 0.05 0.05, torus inner radius 0.01 and outer
+/// radius 0.05) and its checks (a cylinder's radius and length and a sphere's radius may not be
+/// negative; ellipsoid dimensions and torus radii must be positive, the outer radius larger than
+/// the inner).
+pub fn wrap_object_from_xml(node: roxmltree::Node, body: usize) -> Result<WrapObject, ModelError> {
+    use ModelErrorKind::{Invalid, Unsupported};
+    let invalid = |n: roxmltree::Node, msg: String| ModelError::at(Invalid, n, msg);
+    let prop = |tag: &str| xml::child(node, tag).unwrap_or(node);
+    let number = |tag: &str, default: f64| xml::child_f64_or(node, tag, default);
+    let shape = match node.tag_name().name() {
+        "WrapCylinder" => {
+            let radius = number("radius", 1.0)?;
+            let length = number("length", 1.0)?;
+            if radius < 0.0 {
+                return Err(invalid(
+                    prop("radius"),
+                    "radius cannot be less than zero".into(),
+                ));
+            }
+            if length < 0.0 {
+                return Err(invalid(
+                    prop("length"),
+                    "length cannot be less than zero".into(),
+                ));
+            }
+            WrapShape::Cylinder { radius, length }
+        }
+        "WrapSphere" => {
+            let radius = number("radius", 0.05)?;
+            if radius < 0.0 {
+                return Err(invalid(
+                    prop("radius"),
+                    "radius cannot be less than zero".into(),
+                ));
+            }
+            WrapShape::Sphere { radius }
+        }
+        "WrapEllipsoid" => {
+            let dimensions = xml::child_vec3_or(node, "dimensions", Vector3::repeat(0.05))?;
+            if dimensions.iter().any(|d| *d <= 0.0) {
+                return Err(invalid(
+                    prop("dimensions"),
+                    "the ellipsoid's dimensions must be positive".into(),
+                ));
+            }
+            WrapShape::Ellipsoid { dimensions }
+        }
+        "WrapTorus" => {
+            let inner_radius = number("inner_radius", 0.01)?;
+            let outer_radius = number("outer_radius", 0.05)?;
+            if inner_radius <= 0.0 {
+                return Err(invalid(
+                    prop("inner_radius"),
+                    "inner radius must be positive".into(),
+                ));
+            }
+            if outer_radius <= 0.0 {
+                return Err(invalid(
+                    prop("outer_radius"),
+                    "outer radius must be positive".into(),
+                ));
+            }
+            if outer_radius <= inner_radius {
+                return Err(invalid(
+                    prop("outer_radius"),
+                    "outer radius must be larger than the inner radius".into(),
+                ));
+            }
+            WrapShape::Torus {
+                inner_radius,
+                outer_radius,
+            }
+        }
+        other => {
+            return Err(ModelError::at(
+                Unsupported,
+                node,
+                format!("wrap object type <{other}> is not supported"),
+            ))
+        }
+    };
+    let quadrant = match xml::child(node, "quadrant") {
+        Some(q) if !xml::text(q).is_empty() => {
+            crate::geometry::wrap::parse_quadrant(xml::text(q)).map_err(|e| invalid(q, e))?
+        }
+        _ => Quadrant::All,
+    };
+    Ok(WrapObject {
+        name: xml::name(node).to_string(),
+        body,
+        active: xml::child_bool_or(node, "active", true)?,
+        transform: Transform::from_translation_xyz(
+            xml::child_vec3_or(node, "translation", Vector3::zeros())?,
+            xml::child_vec3_or(node, "xyz_body_rotation", Vector3::zeros())?,
+        ),
+        quadrant,
+        shape,
+    })
 }
 
 /// One PathWrap of a GeometryPath: wrap over `object` between path points `range` (OpenSim's

@@ -1,0 +1,453 @@
+//! `WrapCylinder::wrapLine` and its helical path (`_make_spiral_path`, `_adjust_tangent_point`),
+//! step by step as OpenSim 4.6 computes them. The cylinder's axis is its frame's z axis, centred
+//! on the origin; `length` only limits where tangent points may lie.
+//!
+//! The algorithm:
+//!
+//! 1. **Inside radius**: a point closer to the (infinite) axis than the radius → `InsideRadius`.
+//! 2. The closest points of the segment p1→p2 and the axis segment z ∈ [−L/2, L/2]
+//!    (`near12` at parameter `t12` on p1→p2, `near00` on the axis).
+//! 3. **Unconstrained** (quadrant `all`): `MandatoryWrap` when |near12 − near00| < r and
+//!    0 < t12 < 1 (the segment passes through the finite cylinder's core), otherwise `NoWrap`.
+//! 4. Tangent candidates: from each point p, in the plane through p normal to the axis, the two
+//!    points where the lines from p touch the circle (r1a, r1b for p1; r2a, r2b for p2).
+//! 5. **Constrained** (quadrant ±x/±y/±z, `_wrapSign`, `_wrapAxis`): if either point is on the
+//!    active side, `MandatoryWrap` when the segment passes the core as in 3, else `Wrapped` when
+//!    the points are on opposite sides and `near12` is not on the active side, else `NoWrap`.
+//!    If *neither* point is on the active side the code falls through with `Wrapped` (an
+//!    OpenSim quirk, kept). The tangent pair is chosen by the active side of the candidates
+//!    (r1a/r2b or r1b/r2a), `far_side_wrap` from comparing the angles α (r1a–r2b) and β
+//!    (r1b–r2a), and `long_wrap` when (r1 − p11 + r2 − p22) · (r1 − p1 + r2 − p2) < 0.
+//!    Unconstrained: the pair whose radial directions are the most parallel.
+//! 6. The apex: the point of the cylinder (on the side picked by the distance to the point
+//!    mpt of p1→p2 split in the ratio of the points' axis distances, or the opposite side when
+//!    `far_side_wrap`); the plane through p1, p2 and the apex; r1 and r2 slide along the axis
+//!    to that plane (each only when the closest point of the line through p11 *along p22* — the
+//!    point p22 used as a direction, as OpenSim does — is nearer the other end than p11 is).
+//! 7. **Finite length**: `NoWrap` when both r1 and r2 lie beyond ±L/2 in z.
+//! 8. The helix from r1 to r2: angle θ = atan2((u×v)·z, u·v) of the radial vectors (2π − θ for
+//!    a long wrap; note that OpenSim passes `long_wrap`, not `far_side_wrap`, here), length
+//!    √((rθ)² + Δz²), sampled every 2 mm for display. With a single PathWrap on the path that is
+//!    all. With several, at the second sample OpenSim nudges r1 and r2 (1.5× towards the
+//!    intersection of p→w with the line through r along the axis) while the helix leaves r at
+//!    more than 0.1° from the straight line's direction, restarting up to 100 times.
+
+// Comparisons are written as OpenSim writes them: with NaN operands (which OpenSim's code can
+// produce and then test) the forms clippy suggests would branch differently.
+#![allow(
+    clippy::manual_range_contains,
+    clippy::nonminimal_bool,
+    clippy::neg_cmp_op_on_partial_ord
+)]
+
+use super::math::*;
+use super::{Raw, WrapAction};
+
+/// How the helix is laid out once r1 and r2 are known (OpenSim's branches of
+/// `_make_spiral_path`). OpenSim has a third: a cylinder of a model whose display hints have
+/// visualization disabled (Moco does that), on a path with a single PathWrap, keeps only the
+/// helix's two end points as surface points. Its tangent points and length are those of
+/// `Sampled { adjust: false }`; only the display points differ. The default display hints
+/// (scripts, the GUI) have visualization enabled, which is the case reproduced here.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Helix {
+    /// Sampled every 2 mm (n = ⌊length / 2 mm⌋ points from r1, r2 excluded); `adjust`: the
+    /// tangent points are adjusted (paths with several PathWraps).
+    Sampled { adjust: bool },
+}
+
+/// Axis and a point of it.
+const P0: V3 = V3::new(0.0, 0.0, -1.0);
+const DN: V3 = V3::new(0.0, 0.0, 1.0);
+const MAX_ITERATIONS: i32 = 100;
+/// `0.1 * SimTK_DEGREE_TO_RADIAN` (the comment in OpenSim says 1 degree).
+const TANGENCY_THRESHOLD: f64 = 0.1 * DEGREE_TO_RADIAN;
+
+fn no_result(code: WrapAction) -> Raw {
+    Raw {
+        code,
+        flag: false,
+        r1: NAN3,
+        r2: NAN3,
+        length: 0.0,
+        points: Vec::new(),
+    }
+}
+
+/// The two tangent candidates from `p` (with `pa` its closest point of the axis):
+/// `(a, b, |p − pa|)`.
+fn tangent_candidates(p: &V3, pa: &V3, radius: f64) -> (V3, V3, f64) {
+    let (vv, p_dist) = normalize_or_zero(&(p - pa));
+    let sin_theta = radius / p_dist;
+    let dist = radius * sin_theta;
+    let pp = V3::new(pa.x + dist * vv.x, pa.y + dist * vv.y, pa.z + dist * vv.z);
+    let dist = (radius * radius - dist * dist).sqrt();
+    let uu = cross(&DN, &vv);
+    (
+        V3::new(pp.x + dist * uu.x, pp.y + dist * uu.y, pp.z + dist * uu.z),
+        V3::new(pp.x - dist * uu.x, pp.y - dist * uu.y, pp.z - dist * uu.z),
+        p_dist,
+    )
+}
+
+/// `WrapCylinder::wrapLine` for a cylinder of this radius and length, quadrant given as
+/// OpenSim's `_wrapSign` (0: all) and `_wrapAxis`; points in the cylinder's frame.
+pub(crate) fn wrap_line(
+    radius: f64,
+    length: f64,
+    wrap_sign: i32,
+    wrap_axis: usize,
+    p1: &V3,
+    p2: &V3,
+    helix: Helix,
+) -> Raw {
+    use WrapAction::*;
+    let r_squared = radius * radius;
+    let constrained = wrap_sign != 0;
+    let mut return_code = Wrapped;
+    let mut far_side_wrap = false;
+    let mut long_wrap = false;
+
+    if dist_sq_point_to_line(p1, &P0, &DN) < r_squared
+        || dist_sq_point_to_line(p2, &P0, &DN) < r_squared
+    {
+        return no_result(InsideRadius);
+    }
+
+    let cyl_start = V3::new(0.0, 0.0, -0.5 * length);
+    let cyl_end = V3::new(0.0, 0.0, 0.5 * length);
+    // Parallel lines: OpenSim leaves the points unwritten and t12 = NaN (so every test on them
+    // fails); NaN points give the same outcome.
+    let (near12, t12, near00) = match intersect_lines(p1, p2, &cyl_start, &cyl_end) {
+        Some((a, s, b, _)) => (a, s, b),
+        None => (NAN3, f64::NAN, NAN3),
+    };
+    let through_core = dist_sq(&near12, &near00) < r_squared && t12 > 0.0 && t12 < 1.0;
+
+    if !constrained {
+        if through_core {
+            return_code = MandatoryWrap;
+        } else {
+            return no_result(NoWrap);
+        }
+    }
+
+    let (p11, _) = closest_point_on_line(p1, &P0, &DN);
+    let (p22, _) = closest_point_on_line(p2, &P0, &DN);
+    let (r1a, r1b, p11_dist) = tangent_candidates(p1, &p11, radius);
+    let (r2a, r2b, p22_dist) = tangent_candidates(p2, &p22, radius);
+
+    let (mut r1, mut r2);
+    if constrained {
+        let ax = wrap_axis;
+        let on = |v: f64| dsign(v) == wrap_sign;
+        if on(p1[ax]) || on(p2[ax]) {
+            if through_core {
+                return_code = MandatoryWrap;
+            } else if dsign(p1[ax]) != dsign(p2[ax]) && !on(near12[ax]) {
+                return_code = Wrapped;
+            } else {
+                return no_result(NoWrap);
+            }
+        }
+        let r1am = r1a - p11;
+        let r1bm = r1b - p11;
+        let r2am = r2a - p22;
+        let r2bm = r2b - p22;
+        let alpha = (dot(&r1am, &r2bm) / (norm(&r1am) * norm(&r2bm))).acos();
+        let beta = (dot(&r1bm, &r2am) / (norm(&r1bm) * norm(&r2am))).acos();
+
+        // (r1, r2, far_side_wrap) for the pairs a–b and b–a.
+        let pair_ab = (r1a, r2b, alpha > beta);
+        let pair_ba = (r1b, r2a, !(alpha > beta));
+        let choice = match (on(r1a[ax]), on(r1b[ax])) {
+            (true, true) => {
+                if on(r2a[ax]) {
+                    pair_ba
+                } else {
+                    pair_ab
+                }
+            }
+            (true, false) => pair_ab,
+            (false, true) => pair_ba,
+            (false, false) => {
+                if on(r2a[ax]) {
+                    pair_ba
+                } else if on(r2b[ax]) {
+                    pair_ab
+                } else if alpha > beta {
+                    (r1a, r2b, true)
+                } else {
+                    (r1b, r2a, true)
+                }
+            }
+        };
+        (r1, r2, far_side_wrap) = choice;
+
+        let sum_musc = (r1 - p1) + (r2 - p2);
+        let sum_r = (r1 - p11) + (r2 - p22);
+        if dot(&sum_r, &sum_musc) < 0.0 {
+            long_wrap = true;
+        }
+    } else {
+        let r1am = unit_or_zero(&(r1a - p11));
+        let r1bm = unit_or_zero(&(r1b - p11));
+        let r2am = unit_or_zero(&(r2a - p22));
+        let r2bm = unit_or_zero(&(r2b - p22));
+        let dot1 = dot(&r1am, &r2am);
+        let dot2 = dot(&r1am, &r2bm);
+        let dot3 = dot(&r1bm, &r2am);
+        let dot4 = dot(&r1bm, &r2bm);
+        (r1, r2) = if dot1 > dot2 && dot1 > dot3 && dot1 > dot4 {
+            (r1a, r2a)
+        } else if dot2 > dot3 && dot2 > dot4 {
+            (r1a, r2b)
+        } else if dot3 > dot4 {
+            (r1b, r2a)
+        } else {
+            (r1b, r2b)
+        };
+    }
+
+    // The apex: where the plane through p1, p2 and the axis point below mpt meets the cylinder.
+    let t = p11_dist / (p11_dist + p22_dist);
+    let mpt = V3::new(
+        p1.x + t * (p2.x - p1.x),
+        p1.y + t * (p2.y - p1.y),
+        p1.z + t * (p2.z - p1.z),
+    );
+    let (axispt, _) = closest_point_on_line(&mpt, &P0, &DN);
+    let l1 = unit_or_zero(&(p1 - axispt));
+    let l2 = unit_or_zero(&(p2 - axispt));
+    let plane_normal = unit_or_zero(&unit_vec(&cross(&l1, &l2)));
+    let vert1 = unit_or_zero(&cross(&DN, &plane_normal));
+    let vert2 = unit_or_zero(&cross(&plane_normal, &DN));
+    let apex1 = V3::new(
+        axispt.x + radius * vert1.x,
+        axispt.y + radius * vert1.y,
+        axispt.z + radius * vert1.z,
+    );
+    let apex2 = V3::new(
+        axispt.x + radius * vert2.x,
+        axispt.y + radius * vert2.y,
+        axispt.z + radius * vert2.z,
+    );
+    let dist1 = dist_sq(&mpt, &apex1);
+    let dist2 = dist_sq(&mpt, &apex2);
+    let apex = if (dist1 < dist2) != far_side_wrap {
+        apex1
+    } else {
+        apex2
+    };
+
+    // Slide r1 and r2 along the axis to the plane through p1, p2 and the apex.
+    let uu = unit_or_zero(&(p1 - apex));
+    let vv = unit_or_zero(&(p2 - apex));
+    let plane_normal = unit_vec(&cross(&uu, &vv));
+    let d = -p1.x * plane_normal.x - p1.y * plane_normal.y - p1.z * plane_normal.z;
+    let along = |r: &V3, s: f64| V3::new(r.x + s * DN.x, r.y + s * DN.y, r.z + s * DN.z);
+    let r1_lo = V3::new(r1.x - 10.0 * DN.x, r1.y - 10.0 * DN.y, r1.z - 10.0 * DN.z);
+    let r2_lo = V3::new(r2.x - 10.0 * DN.x, r2.y - 10.0 * DN.y, r2.z - 10.0 * DN.z);
+    let r1_hi = along(&r1, 10.0);
+    let r2_hi = along(&r2, 10.0);
+    let r1_inter = intersect_line_seg_plane(&r1_lo, &r1_hi, &plane_normal, d);
+    let r2_inter = intersect_line_seg_plane(&r2_lo, &r2_hi, &plane_normal, d);
+    if let Some(r1p) = r1_inter {
+        let (c, _) = closest_point_on_line(&r1p, &p11, &p22);
+        if dist_sq(&c, &p22) < dist_sq(&p11, &p22) {
+            r1 = r1p;
+        }
+    }
+    if let Some(r2p) = r2_inter {
+        let (c, _) = closest_point_on_line(&r2p, &p11, &p22);
+        if dist_sq(&c, &p11) < dist_sq(&p22, &p11) {
+            r2 = r2p;
+        }
+    }
+
+    let half_l = length / 2.0;
+    if (r1.z < -half_l || r1.z > half_l) && (r2.z < -half_l || r2.z > half_l) {
+        return Raw {
+            code: NoWrap,
+            flag: false,
+            r1,
+            r2,
+            length: 0.0,
+            points: Vec::new(),
+        };
+    }
+
+    let (path_length, points) =
+        make_spiral_path(radius, p1, p2, long_wrap, &mut r1, &mut r2, helix);
+    Raw {
+        code: return_code,
+        flag: true,
+        r1,
+        r2,
+        length: path_length,
+        points,
+    }
+}
+
+/// `_make_spiral_path`: the helix from r1 to r2 (adjusting them when `helix` says so); returns
+/// its length and its surface points.
+fn make_spiral_path(
+    radius: f64,
+    p1: &V3,
+    p2: &V3,
+    far_side_wrap: bool,
+    r1: &mut V3,
+    r2: &mut V3,
+    helix: Helix,
+) -> (f64, Vec<V3>) {
+    let sense = if far_side_wrap { -1.0 } else { 1.0 };
+    let mut iterations = 0;
+    'restart: loop {
+        let mut points = Vec::new();
+        let (r1a, _) = closest_point_on_line(r1, &P0, &DN);
+        let (r2a, _) = closest_point_on_line(r2, &P0, &DN);
+        let axial_dist = dot(&(r2a - r1a), &DN);
+        let uu = *r1 - r1a;
+        let vv = *r2 - r2a;
+        let mut theta = dot(&cross(&uu, &vv), &DN).atan2(dot(&uu, &vv));
+        if far_side_wrap {
+            theta = two_pi_minus(theta);
+        }
+        let x = radius * theta;
+        let y = axial_dist;
+        let wrap_path_length = (x * x + y * y).sqrt();
+
+        let spiral = |r1: &V3, t: f64| -> V3 {
+            let r = rotation_about_vector(sense * t * theta, &DN);
+            mat_vec(&r, r1) + scale(t * axial_dist, &DN)
+        };
+
+        let Helix::Sampled { adjust } = helix;
+        let n = c_int(wrap_path_length / 0.002).max(1);
+        for i in 0..n {
+            let t = i as f64 / n as f64;
+            let wrap_pt = spiral(r1, t);
+            if i == 1 && iterations < MAX_ITERATIONS && adjust {
+                let did_adjust_r1 = adjust_tangent_point(p1, r1, &wrap_pt);
+                // OpenSim's lambda reads r1 by reference: the already adjusted r1.
+                let temp_wrap_pt = spiral(r1, 1.0 - t);
+                let did_adjust_r2 = adjust_tangent_point(p2, r2, &temp_wrap_pt);
+                if did_adjust_r1 || did_adjust_r2 {
+                    iterations += 1;
+                    continue 'restart;
+                }
+            }
+            points.push(wrap_pt);
+        }
+        return (wrap_path_length, points);
+    }
+}
+
+/// `_adjust_tangent_point`: moves r1 when the helix leaves it (towards w1) at an angle to the
+/// axis that differs from that of p→r1 by more than the tangency threshold.
+fn adjust_tangent_point(pt1: &V3, r1: &mut V3, w1: &V3) -> bool {
+    let pr_vec = unit_or_zero(&(*r1 - pt1));
+    let rw_vec = unit_or_zero(&(w1 - *r1));
+    let alpha = dot(&pr_vec, &DN).acos();
+    let omega = dot(&rw_vec, &DN).acos();
+    if (alpha - omega).abs() > TANGENCY_THRESHOLD {
+        let (p1a, _) = closest_point_on_line(pt1, r1, &DN);
+        let (w1a, _) = closest_point_on_line(w1, r1, &DN);
+        let p1aw1a_int = match intersect_lines(pt1, w1, &p1a, &w1a) {
+            Some((_, _, b, _)) => b,
+            None => NAN3,
+        };
+        *r1 = V3::new(
+            r1.x + 1.5 * (p1aw1a_int.x - r1.x),
+            r1.y + 1.5 * (p1aw1a_int.y - r1.y),
+            r1.z + 1.5 * (p1aw1a_int.z - r1.z),
+        );
+        true
+    } else {
+        false
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn wrap(p1: V3, p2: V3, sign: i32, axis: usize) -> Raw {
+        wrap_line(
+            0.05,
+            1.0,
+            sign,
+            axis,
+            &p1,
+            &p2,
+            Helix::Sampled { adjust: false },
+        )
+    }
+
+    /// A segment in the plane z = 0 passing the cylinder symmetrically: the tangent points and
+    /// the arc by hand.
+    #[test]
+    fn symmetric_pass_by_hand() {
+        let r = 0.05;
+        let d = 0.2;
+        let w = wrap(V3::new(-d, 0.01, 0.0), V3::new(d, 0.01, 0.0), 0, 0);
+        assert_eq!(w.code, WrapAction::MandatoryWrap);
+        assert!(w.flag);
+        // Tangent from (±d, 0.01): the exact wrap of a line at height h over a circle needs the
+        // tangent from each point; both points are at distance ρ = √(d² + h²) from the axis.
+        let h: f64 = 0.01;
+        let rho = (d * d + h * h).sqrt();
+        // Angle of each point from +x and of the tangent point relative to it.
+        let phi1 = h.atan2(-d);
+        let phi2 = h.atan2(d);
+        let gamma = (r / rho).acos();
+        // Tangent points on the upper side (the line passes above the axis).
+        let t1 = phi1 - gamma;
+        let t2 = phi2 + gamma;
+        let e1 = V3::new(r * t1.cos(), r * t1.sin(), 0.0);
+        let e2 = V3::new(r * t2.cos(), r * t2.sin(), 0.0);
+        assert!((w.r1 - e1).norm() < 1e-15, "{:?} vs {e1:?}", w.r1);
+        assert!((w.r2 - e2).norm() < 1e-15, "{:?} vs {e2:?}", w.r2);
+        let arc = r * (t1 - t2);
+        assert!((w.length - arc).abs() < 1e-15, "{} vs {arc}", w.length);
+    }
+
+    #[test]
+    fn inside_radius_and_misses() {
+        let w = wrap(V3::new(0.03, 0.0, 0.0), V3::new(0.3, 0.2, 0.0), 0, 0);
+        assert_eq!(w.code, WrapAction::InsideRadius);
+        let w = wrap(V3::new(-0.2, 0.06, 0.0), V3::new(0.2, 0.06, 0.0), 0, 0);
+        assert_eq!(w.code, WrapAction::NoWrap);
+        // Beyond the cylinder's end: the segment passes the axis line at z = 0.6 > L/2.
+        let w = wrap(V3::new(-0.2, 0.01, 0.6), V3::new(0.2, 0.01, 0.6), 0, 0);
+        assert_eq!(w.code, WrapAction::NoWrap);
+    }
+
+    /// Mirroring the segment in the xz plane mirrors the wrap.
+    #[test]
+    fn mirror_symmetry() {
+        let p1 = V3::new(-0.2, 0.013, -0.05);
+        let p2 = V3::new(0.17, 0.021, 0.08);
+        let m = |v: V3| V3::new(v.x, -v.y, v.z);
+        let a = wrap(p1, p2, 0, 0);
+        let b = wrap(m(p1), m(p2), 0, 0);
+        assert_eq!(a.code, WrapAction::MandatoryWrap);
+        assert_eq!(b.code, WrapAction::MandatoryWrap);
+        assert!((m(a.r1) - b.r1).norm() < 1e-15 && (m(a.r2) - b.r2).norm() < 1e-15);
+        assert!((a.length - b.length).abs() < 1e-15);
+    }
+
+    /// A constrained (+y) cylinder wraps a segment passing below the axis the long way round.
+    #[test]
+    fn constrained_wraps_over_the_active_side() {
+        let p1 = V3::new(-0.2, -0.01, 0.0);
+        let p2 = V3::new(0.2, -0.01, 0.0);
+        let free = wrap(p1, p2, 0, 1);
+        let plus_y = wrap(p1, p2, 1, 1);
+        assert_eq!(free.code, WrapAction::MandatoryWrap);
+        assert!(free.r1.y < 0.0 && free.r2.y < 0.0);
+        // Both points on the inactive side: OpenSim falls through with `Wrapped`.
+        assert_eq!(plus_y.code, WrapAction::Wrapped);
+        assert!(plus_y.length > free.length);
+    }
+}
