@@ -26,22 +26,41 @@ const POINT_TOL: f64 = 1e-9;
 /// Arc and total length (m).
 const LENGTH_TOL: f64 = 1e-9;
 
+/// A number; null is OpenSim's NaN (JSON has none).
+fn f(v: &Value) -> f64 {
+    if v.is_null() {
+        f64::NAN
+    } else {
+        v.as_f64().expect("number")
+    }
+}
+
 fn v3(v: &Value) -> Vector3<f64> {
     let a = v.as_array().expect("3-vector");
-    Vector3::new(
-        a[0].as_f64().unwrap(),
-        a[1].as_f64().unwrap(),
-        a[2].as_f64().unwrap(),
-    )
+    Vector3::new(f(&a[0]), f(&a[1]), f(&a[2]))
+}
+
+/// |a − b|, 0 when both are NaN (OpenSim's NaN reproduced), NaN when only one is.
+fn dev(a: f64, b: f64) -> f64 {
+    if a.is_nan() && b.is_nan() {
+        0.0
+    } else {
+        (a - b).abs()
+    }
+}
+
+fn dev3(a: &Vector3<f64>, b: &Vector3<f64>) -> f64 {
+    let d = [dev(a.x, b.x), dev(a.y, b.y), dev(a.z, b.z)];
+    if d.iter().any(|x| x.is_nan()) {
+        f64::NAN
+    } else {
+        (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt()
+    }
 }
 
 /// `x <= tol`, false for NaN.
 fn within(x: f64, tol: f64) -> bool {
     x <= tol
-}
-
-fn f(v: &Value) -> f64 {
-    v.as_f64().expect("number")
 }
 
 /// The wrap objects of a model's .osim, by name.
@@ -79,6 +98,8 @@ struct Stats {
     actions: [usize; 4],
     /// Wraps with a negative arc (OpenSim's far-side sphere wraps).
     negative_arcs: usize,
+    /// Wraps whose arc is NaN in OpenSim and here.
+    nan_wraps: usize,
 }
 
 #[test]
@@ -166,10 +187,18 @@ fn wraps_agree_with_opensim() {
                 st.wraps += 1;
                 let ours = &ours[c];
                 let (p1, p2) = segments[c];
-                let dr = (ours.r1 - v3(&w["r1"]))
-                    .norm()
-                    .max((ours.r2 - v3(&w["r2"])).norm());
-                let darc = (ours.wrap_path_length - f(&w["arc"])).abs();
+                let dr = dev3(&ours.r1, &v3(&w["r1"])).max(dev3(&ours.r2, &v3(&w["r2"])));
+                let dr = if dev3(&ours.r1, &v3(&w["r1"])).is_nan()
+                    || dev3(&ours.r2, &v3(&w["r2"])).is_nan()
+                {
+                    f64::NAN
+                } else {
+                    dr
+                };
+                let darc = dev(ours.wrap_path_length, f(&w["arc"]));
+                if darc == 0.0 && ours.wrap_path_length.is_nan() {
+                    st.nan_wraps += 1;
+                }
                 st.point = st.point.max(dr);
                 st.arc = st.arc.max(darc);
                 if !within(dr, POINT_TOL) {
@@ -206,7 +235,7 @@ fn wraps_agree_with_opensim() {
                 segment_lengths[first + c] = ours.wrapped_length(&p1, &p2);
             }
             let total: f64 = segment_lengths.iter().sum();
-            let dl = (total - f(&config["length"])).abs();
+            let dl = dev(total, f(&config["length"]));
             if any_wrap {
                 st.length = st.length.max(dl);
             } else {
@@ -245,8 +274,8 @@ fn wraps_agree_with_opensim() {
     println!("segments wrapped, by action (NoWrap, InsideRadius, Wrapped, MandatoryWrap):");
     for (shape, s) in &stats {
         println!(
-            "{shape:10} {:?}, {} wraps with a negative arc",
-            s.actions, s.negative_arcs
+            "{shape:10} {:?}, {} wraps with a negative arc, {} with a NaN arc (as OpenSim)",
+            s.actions, s.negative_arcs, s.nan_wraps
         );
     }
     for shape in ["cylinder", "sphere", "ellipsoid", "torus"] {

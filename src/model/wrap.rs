@@ -193,3 +193,99 @@ pub struct PathWrap {
     pub method: WrapMethod,
     pub range: [i32; 2],
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parse(xml: &str) -> Result<WrapObject, ModelError> {
+        let doc = roxmltree::Document::parse(xml).unwrap();
+        wrap_object_from_xml(doc.root_element(), 3)
+    }
+
+    #[test]
+    fn defaults_are_opensims() {
+        let c = parse(r#"<WrapCylinder name="c"/>"#).unwrap();
+        assert_eq!(c.name, "c");
+        assert_eq!(c.body, 3);
+        assert!(c.active);
+        assert_eq!(c.quadrant, Quadrant::All);
+        assert_eq!(c.transform, Transform::identity());
+        assert_eq!(
+            c.shape,
+            WrapShape::Cylinder {
+                radius: 1.0,
+                length: 1.0
+            }
+        );
+        let t =
+            parse(r#"<WrapTorus name="t"><quadrant>Unassigned</quadrant></WrapTorus>"#).unwrap();
+        assert_eq!(
+            t.shape,
+            WrapShape::Torus {
+                inner_radius: 0.01,
+                outer_radius: 0.05
+            }
+        );
+        let e = parse(r#"<WrapEllipsoid name="e"/>"#).unwrap();
+        assert_eq!(
+            e.shape,
+            WrapShape::Ellipsoid {
+                dimensions: Vector3::repeat(0.05)
+            }
+        );
+        assert_eq!(
+            parse(r#"<WrapSphere name="s"/>"#).unwrap().shape,
+            WrapShape::Sphere { radius: 0.05 }
+        );
+    }
+
+    #[test]
+    fn properties_are_read() {
+        let s = parse(
+            r#"<WrapSphere name="s">
+                <active>false</active>
+                <xyz_body_rotation>0.1 0.2 0.3</xyz_body_rotation>
+                <translation>1 2 3</translation>
+                <quadrant>-y</quadrant>
+                <radius>0.07</radius>
+            </WrapSphere>"#,
+        )
+        .unwrap();
+        assert!(!s.active);
+        assert_eq!(
+            s.quadrant,
+            Quadrant::Half {
+                axis: 1,
+                positive: false
+            }
+        );
+        assert_eq!(s.shape, WrapShape::Sphere { radius: 0.07 });
+        let expected = Transform::from_translation_xyz(
+            Vector3::new(1.0, 2.0, 3.0),
+            Vector3::new(0.1, 0.2, 0.3),
+        );
+        assert_eq!(s.transform, expected);
+    }
+
+    #[test]
+    fn bad_values_are_refused() {
+        assert!(parse(r#"<WrapCylinder name="c"><radius>-1</radius></WrapCylinder>"#).is_err());
+        assert!(parse(r#"<WrapCylinder name="c"><radius>0</radius></WrapCylinder>"#).is_ok());
+        assert!(
+            parse(r#"<WrapEllipsoid name="e"><dimensions>1 0 1</dimensions></WrapEllipsoid>"#)
+                .is_err()
+        );
+        let t = r#"<WrapTorus name="t"><inner_radius>0.05</inner_radius><outer_radius>0.05</outer_radius></WrapTorus>"#;
+        assert!(parse(t).is_err());
+        let q = parse(r#"<WrapSphere name="s"><quadrant>up</quadrant></WrapSphere>"#).unwrap_err();
+        assert_eq!(q.kind, ModelErrorKind::Invalid);
+        assert_eq!(q.element.as_deref(), Some("quadrant"));
+        assert_eq!(
+            parse(r#"<WrapCone name="k"/>"#).unwrap_err().kind,
+            ModelErrorKind::Unsupported
+        );
+        assert_eq!(WrapMethod::parse("MIDPOINT"), Ok(WrapMethod::Midpoint));
+        assert!(WrapMethod::parse("fast").is_err());
+    }
+}

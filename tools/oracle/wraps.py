@@ -32,6 +32,8 @@ PathWrap:
   `arc` (PathWrapPoint::getWrapLength of the second point: the length the path adds) and
   `n_surface` (the size of getWrapPath).
 
+NaN (OpenSim's ellipsoid produces NaN wraps in some far-side configurations) is written as null.
+
 The visualizer is not used; OpenSim's display hints keep visualization enabled (their default),
 which is what a script or the GUI sees.
 """
@@ -191,6 +193,17 @@ def v3(v):
     return [v.get(0), v.get(1), v.get(2)]
 
 
+def no_nan(x):
+    """JSON has no NaN: NaN (OpenSim does produce some, e.g. ellipsoid far-side wraps) -> null."""
+    if isinstance(x, float) and math.isnan(x):
+        return None
+    if isinstance(x, list):
+        return [no_nan(v) for v in x]
+    if isinstance(x, dict):
+        return {k: no_nan(v) for k, v in x.items()}
+    return x
+
+
 def evaluate(name, text, coords, configs, shape):
     os.makedirs(MODELS, exist_ok=True)
     path_file = os.path.join(MODELS, f"{name}.osim")
@@ -276,7 +289,7 @@ def evaluate(name, text, coords, configs, shape):
                 w["n_surface"] = b.getWrapPath(state).getSize()
                 n_wrapped += 1
             rec["wraps"].append(w)
-        out_configs.append(rec)
+        out_configs.append(no_nan(rec))
     print(f"{name:28s} {shape:9s} {len(configs):3d} configurations, {n_wrapped:3d} wraps")
     return {
         "name": name,
@@ -288,7 +301,7 @@ def evaluate(name, text, coords, configs, shape):
     }
 
 
-def gimbal_configs(n_sweep=21, n_random=24, lo=-1.3, hi=1.3, sweep_range=math.pi):
+def gimbal_configs(n_sweep=17, n_random=20, lo=-1.3, hi=1.3, sweep_range=math.pi):
     out = []
     for k in range(3):
         for i in range(n_sweep):
@@ -383,6 +396,16 @@ def cases():
     for quad in ("+x", "-y", "+z"):
         tag = quad.replace("+", "p").replace("-", "m")
         add(f"sph_ground_{tag}", "sphere", [wrap_xml("WrapSphere", "w", (0.01, 0.02, 0.0), rot, quad, **sph)])
+    # A point just outside a +x sphere on the body: OpenSim's far-side wraps (negative arcs).
+    far_pts = [("ground", (-0.09, -0.0118, -0.0468)), ("arm", (0.0, -0.0505, 0.0))]
+    far_configs = gimbal_configs(lo=-1.5, hi=1.5)
+    add("sph_far_body_px", "sphere", body_wraps=[wrap_xml("WrapSphere", "w", quadrant="+x", **sph)],
+        points=far_pts, configs=far_configs)
+    add("sph_inside", "sphere", [wrap_xml("WrapSphere", "w", (0.0, -0.06, 0.0), radius=0.05)],
+        points=[("ground", (-0.02, 0.3, 0.01)), ("arm", (0.03, -0.08, -0.02))])
+    # At q = 0 the segment runs through the centre (OpenSim's previous-wrap branch).
+    add("sph_centre_pin", "sphere", [wrap_xml("WrapSphere", "w", **sph)],
+        points=[("ground", (0.0, 0.3, 0.0)), ("arm", (0.0, -0.25, 0.0))], joint="PinJoint")
     add("sph_three_all", "sphere", [wrap_xml("WrapSphere", "w", (0.01, 0.02, 0.0), rot, **sph)], points=THREE)
 
     # --- ellipsoids ---
@@ -396,6 +419,17 @@ def cases():
     add("ell_body_mx_midpoint", "ellipsoid",
         body_wraps=[wrap_xml("WrapEllipsoid", "w", (-0.01, 0.01, 0.0), (0.0, 0.3, -0.2), "-x", dimensions=(0.03, 0.07, 0.045))],
         path_wraps=[("w", "midpoint", (-1, -1))])
+    # Axes oblique to the path: the fan and the Frans/fan blend of the hybrid method.
+    diag = (0.7, 0.8, 0.4)
+    add("ell_diag_hybrid", "ellipsoid", [wrap_xml("WrapEllipsoid", "w", (0.01, 0.02, 0.0), diag, **ell)])
+    add("ell_diag_py", "ellipsoid", [wrap_xml("WrapEllipsoid", "w", (0.01, 0.02, 0.0), diag, "+y", **ell)])
+    add("ell_diag_mz_midpoint", "ellipsoid", [wrap_xml("WrapEllipsoid", "w", (0.01, 0.02, 0.0), diag, "-z", **ell)],
+        path_wraps=[("w", "midpoint", (-1, -1))])
+    add("ell_far_body_px", "ellipsoid",
+        body_wraps=[wrap_xml("WrapEllipsoid", "w", (0, 0, 0), (0.0, 0.0, 0.3), "+x", dimensions=(0.05, 0.048, 0.052))],
+        points=[("ground", (-0.09, -0.0118, -0.0468)), ("arm", (0.0, -0.052, 0.0))], configs=far_configs)
+    add("ell_inside", "ellipsoid", [wrap_xml("WrapEllipsoid", "w", (0.0, -0.06, 0.0), rot, dimensions=(0.06, 0.04, 0.05))],
+        points=[("ground", (-0.02, 0.3, 0.01)), ("arm", (0.03, -0.08, -0.02))])
     add("ell_three_all", "ellipsoid", [wrap_xml("WrapEllipsoid", "w", (0.01, 0.02, 0.0), rot, **ell)], points=THREE)
 
     # --- tori (ring of radius outer_radius, tube inner_radius; the path threads the hole) ---

@@ -5,10 +5,11 @@
 //! The algorithm:
 //!
 //! 1. **Inside radius**: a point closer to the (infinite) axis than the radius → `InsideRadius`.
-//! 2. The closest points of the segment p1→p2 and the axis segment z ∈ [−L/2, L/2]
-//!    (`near12` at parameter `t12` on p1→p2, `near00` on the axis).
+//! 2. The closest points of the line p1→p2 and the axis line through z = ±L/2 (`near12` at
+//!    parameter `t12` on p1→p2, `near00` on the axis; OpenSim does not check that `near00`
+//!    lies between the ends).
 //! 3. **Unconstrained** (quadrant `all`): `MandatoryWrap` when |near12 − near00| < r and
-//!    0 < t12 < 1 (the segment passes through the finite cylinder's core), otherwise `NoWrap`.
+//!    0 < t12 < 1 (the segment passes within the radius of the axis), otherwise `NoWrap`.
 //! 4. Tangent candidates: from each point p, in the plane through p normal to the axis, the two
 //!    points where the lines from p touch the circle (r1a, r1b for p1; r2a, r2b for p2).
 //! 5. **Constrained** (quadrant ±x/±y/±z, `_wrapSign`, `_wrapAxis`): if either point is on the

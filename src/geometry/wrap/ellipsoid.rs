@@ -24,7 +24,9 @@
 //! 6. The surface path: the plane's section, sampled by rays from the plane's point on its
 //!    dominant axis at ⌊|r1 − r2| / 1 mm⌋ (≤ 499) equal angles; the wrap length is the sum of
 //!    the chords. With a quadrant, a path whose first or last chord turns back (towards p) is
-//!    recomputed the far way round.
+//!    recomputed the far way round; there OpenSim's rays can miss the section (a negative
+//!    discriminant), and the surface points and the wrap length come out NaN, in OpenSim as
+//!    here (the oracle has such cases).
 //! 7. Always `MandatoryWrap` when it gets there.
 
 // Comparisons are written as OpenSim writes them: with NaN operands (which OpenSim's code can

@@ -6,7 +6,8 @@
 //!
 //! * **Cylinder** (`cylinder.rs`; axis = the frame's z axis): a point nearer the axis than the
 //!   radius → `InsideRadius`. Unconstrained: wraps (`MandatoryWrap`) only when the segment
-//!   passes within the radius of the finite axis segment z ∈ [−L/2, L/2] at an interior point.
+//!   passes within the radius of the axis at an interior point of the segment (the closest
+//!   points of the two lines; where that lies along the axis is not checked against the ends).
 //!   Constrained to a quadrant: `MandatoryWrap` on such a crossing with a point on the active
 //!   side, `Wrapped` when the points straddle the active axis and the segment's closest point
 //!   is on the inactive side, and also (OpenSim's fall-through) when neither point is on the
@@ -26,8 +27,8 @@
 //!   300 closest-point directions, midpoint uses the segment's midpoint, axial Frans' point),
 //!   the tangent points by OpenSim's damped Newton iteration, and the wrap length as the
 //!   polyline of ~1 mm chords (at most 499) over the plane's section of the surface. Always
-//!   `MandatoryWrap` when it wraps. The computation runs in coordinates scaled by
-//!   3 / (a + b + c).
+//!   `MandatoryWrap` when it wraps (with a NaN length in some far-side wraps of constrained
+//!   ellipsoids, as OpenSim). The computation runs in coordinates scaled by 3 / (a + b + c).
 //! * **Torus** (`torus.rs`; ring of radius `outer_radius` in the xy plane, tube of radius
 //!   `inner_radius`): the point of the ring closest to the segment's line (MINPACK's `lmdif`,
 //!   from both ends; with a quadrant, a point on the active side), then a cylinder of the tube's

@@ -7,12 +7,14 @@
 //!    towards p2 and once from p2 towards p1; the candidate nearer the ring wins, or with a
 //!    quadrant the one whose coordinate `_wrapAxis` has the sign `_wrapSign` (neither →
 //!    `NoWrap`). Its radial projection on the ring is `closestPt`.
-//! 2. A `WrapCylinder` of the tube's radius and length 10 000, its x axis pointing from
-//!    `−closestPt`… (OpenSim negates `closestPt` and builds the frame x = −ĉ, y = −z,
-//!    z = x × y, orthonormalized through a quaternion), located at that rotated point, wraps
-//!    the segment with OpenSim's default-constructed quadrant (never finalized: `_wrapSign` = 1,
-//!    `_wrapAxis` = 0, i.e. +x). A cylinder outside any model samples its helix every 2 mm
-//!    (adjusting the tangent points unless the path has a single PathWrap).
+//! 2. A `WrapCylinder` of the tube's radius and length 10 000 wraps the segment, in a frame
+//!    at the ring point with x towards the torus's axis (OpenSim negates `closestPt`), y = −z of
+//!    the torus and z = x × y (the ring's tangent), the matrix made a rotation through a
+//!    quaternion as SimTK's `Rotation(Mat33)` does. The cylinder is default-constructed and
+//!    never finalized, so its quadrant is WrapObject's member default (`_wrapSign` = 1,
+//!    `_wrapAxis` = 0: +x, the side facing the torus's axis), and, being outside any model, it
+//!    samples its helix every 2 mm (adjusting the tangent points unless the path has a single
+//!    PathWrap).
 //! 3. The tangent points and surface points come back to the torus frame when the cylinder
 //!    wrapped; the torus returns `Wrapped` in every case past step 1, even when the cylinder did
 //!    not wrap (then there are no surface points, the arc is 0 and the tangent points NaN, and
