@@ -200,7 +200,7 @@ fn energy_is_conserved_in_an_unforced_double_pendulum() {
         dynamics::update_positions(&m, d, q);
         dynamics::update_velocities(&m, d, u);
         let mut a = vec![0.0; 2];
-        dynamics::forward_dynamics(&m, d, &[0.0, 0.0], &mut a).unwrap();
+        dynamics::forward_dynamics(&m, d, q, u, &[0.0, 0.0], &mut a).unwrap();
         a
     };
     let (mut q, mut u) = (vec![1.2, -0.4], vec![0.0, 2.0]);

@@ -347,7 +347,14 @@ fn rajagopal_groups_equal_the_reference() {
         .as_str()
         .unwrap()
         .starts_with("swing limb = side \"r\""));
-    let ours = muscle_groups(&muscles, &[], &[], Side::Right, &GroupOverrides::default());
+    let ours = muscle_groups(
+        &muscles,
+        &[],
+        &[],
+        &[],
+        Side::Right,
+        &GroupOverrides::default(),
+    );
     let ours_map: std::collections::BTreeMap<&str, &Vec<String>> =
         ours.iter().map(|(g, m)| (g.as_str(), m)).collect();
     let mut compared = 0;
@@ -382,7 +389,14 @@ fn rajagopal_groups_equal_the_reference() {
     }
 
     // the other side swings: the same groups, mirrored
-    let left = muscle_groups(&muscles, &[], &[], Side::Left, &GroupOverrides::default());
+    let left = muscle_groups(
+        &muscles,
+        &[],
+        &[],
+        &[],
+        Side::Left,
+        &GroupOverrides::default(),
+    );
     let get = |gs: &[(String, Vec<String>)], g: &str| {
         gs.iter()
             .find(|(n, _)| n == g)

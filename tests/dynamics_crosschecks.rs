@@ -152,7 +152,7 @@ fn inverse_dynamics_is_m_udot_minus_gravity_minus_velocity_and_kinetic_energy_ag
             );
             // forward dynamics inverts inverse dynamics
             let mut back = vec![0.0; n];
-            dynamics::forward_dynamics(m, &mut d, tau.as_slice(), &mut back).unwrap();
+            dynamics::forward_dynamics(m, &mut d, q, u, tau.as_slice(), &mut back).unwrap();
             let back = DVector::from_vec(back);
             assert!((back - &ud).amax() < 1e-8 * ud.amax().max(1.0));
             // kinetic energy: ½uᵀMu = Σ ½ m v_c² + ½ ωᵀ I_c ω

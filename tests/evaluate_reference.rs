@@ -38,6 +38,29 @@ fn dict_diff(a: &Value, b: &Value) -> f64 {
     worst
 }
 
+/// Muscles whose path has two or more active wraps at a reference frame: there OpenSim's own
+/// length and moment arms are not self-consistent (../shared/reference/README.md, "Path
+/// wrapping"), so they are checked apart (tangent points here, consistency in
+/// `rajagopal2016_two_wrap_paths`).
+fn multi_wrap_muscles(frame: &Value) -> Vec<String> {
+    let Some(wraps) = frame["wraps"].as_object() else {
+        return Vec::new();
+    };
+    wraps
+        .iter()
+        .filter(|(_, w)| {
+            w["path_wraps"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .filter(|p| p["active"].as_bool().unwrap())
+                .count()
+                > 1
+        })
+        .map(|(m, _)| m.clone())
+        .collect()
+}
+
 fn check_trial(shared: &Path, trial: &str, model: &str, prefix: &str) {
     let reference: Value = serde_json::from_str(
         &std::fs::read_to_string(shared.join("reference").join(trial).join("primitives.json"))
@@ -170,7 +193,38 @@ fn check_trial(shared: &Path, trial: &str, model: &str, prefix: &str) {
                 note(label, max_abs_diff(&o["knee"][k][field], rv));
             }
         }
+        // Wrap activity of every PathWrap; tangent points (body frame) and arc lengths of the
+        // active ones, including paths with two active wraps (OpenSim's last pass).
+        if let Some(wraps) = r["wraps"].as_object() {
+            for (mname, rw) in wraps {
+                let ow = o["muscles"][mname]["path_wraps"].as_array().unwrap();
+                for (a, b) in ow.iter().zip(rw["path_wraps"].as_array().unwrap()) {
+                    assert_eq!(a["path_wrap"], b["path_wrap"], "{mname}");
+                    assert_eq!(
+                        a["active"], b["active"],
+                        "{mname} {} at {t}",
+                        a["path_wrap"]
+                    );
+                    if b["active"].as_bool().unwrap() {
+                        for k in [
+                            "tangent_point_1_in_wrap_body_m",
+                            "tangent_point_2_in_wrap_body_m",
+                        ] {
+                            note("wrap tangent point (m)", max_abs_diff(&a[k], &b[k]));
+                        }
+                        note(
+                            "wrap arc length (m)",
+                            max_abs_diff(&a["arc_length_m"], &b["arc_length_m"]),
+                        );
+                    }
+                }
+            }
+        }
+        let multi = multi_wrap_muscles(r);
         for (mname, rm) in r["muscles"].as_object().unwrap() {
+            if multi.contains(mname) {
+                continue;
+            }
             let om = &o["muscles"][mname];
             note(
                 "muscle length (m)",
@@ -228,6 +282,19 @@ fn gait2354_walk1_matches_opensim() {
 }
 
 #[test]
+fn rajagopal2016_walk_matches_opensim() {
+    let Some(shared) = common::shared_dir() else {
+        return;
+    };
+    check_trial(
+        &shared,
+        "rajagopal2016_walk",
+        "Rajagopal2016.osim",
+        "rajagopal2016_walk",
+    );
+}
+
+#[test]
 fn gait10dof_walk_matches_opensim() {
     let Some(shared) = common::shared_dir() else {
         return;
@@ -238,4 +305,108 @@ fn gait10dof_walk_matches_opensim() {
         "gait10dof18musc_subject01.osim",
         "walk_subject",
     );
+}
+
+/// The gastrocnemii of rajagopal2016_walk, where two wraps are active at once. OpenSim's passes
+/// over the two wraps keep its tangent points' first ground positions in a stale cache, so its
+/// length, and the force directions of its moment arms, are not those of its own final path
+/// (../shared/reference/README.md, "Path wrapping"). This test shows, at every reference frame
+/// where both wraps are active:
+/// * that mechanism: our `opensim_length` (the stale sum) equals OpenSim's reported length;
+/// * OpenSim's inconsistency: −dl/dq of that length is far from OpenSim's moment arm;
+/// * ours is consistent: our length is the length of our final path (its tangent points are
+///   OpenSim's final ones, checked in `rajagopal2016_walk_matches_opensim`), and −dl/dq of it
+///   differs from our moment arm only as much as on OpenSim's one-wrap paths (its WrapCylinder
+///   is not length-stationary: up to 7.6e-4 m there).
+#[test]
+fn rajagopal2016_two_wrap_paths() {
+    use gaitdecomp::dynamics::{update_positions, Data};
+    use gaitdecomp::geometry::{path_geometry, CouplingVectors, PathScratch};
+    use gaitdecomp::model::Model;
+    let Some(shared) = common::shared_dir() else {
+        return;
+    };
+    let reference: Value = serde_json::from_str(
+        &std::fs::read_to_string(shared.join("reference/rajagopal2016_walk/primitives.json"))
+            .unwrap(),
+    )
+    .unwrap();
+    let model = Model::from_osim_file(&shared.join("opensim/models/Rajagopal2016.osim")).unwrap();
+    let n = model.n_coordinates();
+    let mut data = Data::new(&model);
+    let mut scratch = PathScratch::new();
+    let mut g = vec![0.0; n];
+    let mut r = vec![0.0; n];
+    let length_at = |q: &[f64], path, data: &mut Data, scratch: &mut PathScratch| {
+        update_positions(&model, data, q);
+        path_geometry(&model, data, path, q, None, scratch, None)
+    };
+    let (mut worst_stale, mut worst_opensim_fd, mut worst_ours_fd) = (0.0f64, 0.0f64, 0.0f64);
+    let mut cases = 0;
+    for frame in reference["frames"].as_array().unwrap() {
+        let q: Vec<f64> = model
+            .coordinates
+            .iter()
+            .map(|c| frame["q"][&c.name].as_f64().unwrap())
+            .collect();
+        for m in multi_wrap_muscles(frame) {
+            let fi = model.force_index(&m).unwrap();
+            let path = model.forces[fi].force.path().unwrap();
+            update_positions(&model, &mut data, &q);
+            let geo = path_geometry(&model, &data, path, &q, None, &mut scratch, Some(&mut g));
+            let rm = &frame["muscles"][&m];
+            worst_stale =
+                worst_stale.max((geo.opensim_length - rm["length_m"].as_f64().unwrap()).abs());
+            assert!(
+                (geo.length - geo.opensim_length).abs() > 1e-5,
+                "{m}: expected OpenSim's stale length to differ from the path's"
+            );
+            CouplingVectors::new(&model, &q).moment_arms(&g, &mut r);
+            // −dl/dq along each crossed coordinate's coupling vector (the knee moves its
+            // patella), central differences of 1e-5 as the reference's own check.
+            let coupling = CouplingVectors::new(&model, &q);
+            for (c, coord) in model.coordinates.iter().enumerate() {
+                let Some(opensim_r) = rm["moment_arm_m"][&coord.name].as_f64() else {
+                    continue;
+                };
+                if !["knee_angle", "ankle_angle"]
+                    .iter()
+                    .any(|p| coord.name.starts_with(p))
+                {
+                    continue;
+                }
+                let dir: Vec<(usize, f64)> = coupling.of(c).map_or(vec![(c, 1.0)], <[_]>::to_vec);
+                let h = 1e-5;
+                let shifted = |s: f64| {
+                    let mut x = q.clone();
+                    for &(k, w) in &dir {
+                        x[k] += s * w;
+                    }
+                    x
+                };
+                let (plus, minus) = (shifted(h), shifted(-h));
+                let gp = length_at(&plus, path, &mut data, &mut scratch);
+                let active_plus: Vec<bool> = scratch.wraps().iter().map(|w| w.active).collect();
+                let gm = length_at(&minus, path, &mut data, &mut scratch);
+                let active_minus: Vec<bool> = scratch.wraps().iter().map(|w| w.active).collect();
+                assert_eq!(
+                    active_plus, active_minus,
+                    "{m}: a wrap switches within the step"
+                );
+                let ours_fd = -(gp.length - gm.length) / (2.0 * h);
+                let opensim_fd = -(gp.opensim_length - gm.opensim_length) / (2.0 * h);
+                worst_ours_fd = worst_ours_fd.max((ours_fd - r[c]).abs());
+                worst_opensim_fd = worst_opensim_fd.max((opensim_fd - opensim_r).abs());
+                cases += 1;
+            }
+        }
+    }
+    println!(
+        "two-wrap paths, {cases} muscle-coordinate-frames: OpenSim's length vs our stale sum {worst_stale:.2e} m; \
+         |−dl/dq − moment arm|: OpenSim {worst_opensim_fd:.2e} m, ours {worst_ours_fd:.2e} m"
+    );
+    assert!(cases > 0);
+    assert!(worst_stale < 1e-9, "stale length {worst_stale:e}");
+    assert!(worst_opensim_fd > 1e-3, "OpenSim's inconsistency not seen");
+    assert!(worst_ours_fd < 1e-3, "ours: {worst_ours_fd:e}");
 }

@@ -22,7 +22,7 @@ struct Trial {
     model: &'static str,
     prefix: &'static str,
     grf: &'static str,
-    actuators: &'static str,
+    actuators: Option<&'static str>,
     planar: bool,
 }
 
@@ -31,7 +31,16 @@ const GAIT2354: Trial = Trial {
     model: "gait2354_subject01.osim",
     prefix: "subject01_walk1",
     grf: "subject01_walk1_grf.xml",
-    actuators: "gait2354_CMC_Actuators.xml",
+    actuators: Some("gait2354_CMC_Actuators.xml"),
+    planar: false,
+};
+/// Path wrapping, two patella couplers and eight locks; the model's own 17 CoordinateActuators.
+const RAJAGOPAL: Trial = Trial {
+    dir: "rajagopal2016_walk",
+    model: "Rajagopal2016.osim",
+    prefix: "rajagopal2016_walk",
+    grf: "grf_walk.xml",
+    actuators: None,
     planar: false,
 };
 const GAIT10DOF: Trial = Trial {
@@ -39,7 +48,7 @@ const GAIT10DOF: Trial = Trial {
     model: "gait10dof18musc_subject01.osim",
     prefix: "walk_subject",
     grf: "subject01_walk_grf.xml",
-    actuators: "gait10dof_Reserve_Actuators.xml",
+    actuators: Some("gait10dof_Reserve_Actuators.xml"),
     planar: true,
 };
 
@@ -47,7 +56,7 @@ fn args(shared: &Path, t: &Trial, joint_moments: bool, times: Vec<f64>) -> IaaAr
     let d = shared.join("opensim/trials").join(t.dir);
     IaaArgs {
         model: shared.join("opensim/models").join(t.model),
-        actuators: (!joint_moments).then(|| d.join(t.actuators)),
+        actuators: t.actuators.filter(|_| !joint_moments).map(|a| d.join(a)),
         kinematics: d.join(format!("{}_Kinematics_q.sto", t.prefix)),
         speeds: Some(d.join(format!("{}_Kinematics_u.sto", t.prefix))),
         accelerations: Some(d.join(format!("{}_Kinematics_dudt.sto", t.prefix))),
@@ -213,6 +222,70 @@ fn gait2354_joint_moment_iaa_matches_opensim() {
 }
 
 #[test]
+fn rajagopal2016_iaa_matches_opensim() {
+    let Some(shared) = common::shared_dir() else {
+        return;
+    };
+    check(&shared, &RAJAGOPAL, false);
+}
+
+/// Every contributor's accelerations satisfy the model's constraints, as in OpenSim: the
+/// couplers (u̇_beta = f′·u̇_knee + f″·u_knee², f = identity here) and the locks (u̇ = 0).
+#[test]
+fn rajagopal2016_contributors_satisfy_couplers_and_locks() {
+    let Some(shared) = common::shared_dir() else {
+        return;
+    };
+    let (o, _) = run(
+        &args(&shared, &RAJAGOPAL, false, vec![0.99, 1.04, 1.1, 1.16]),
+        2,
+    )
+    .unwrap();
+    let names: Vec<String> = o["coordinates"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c["name"].as_str().unwrap().to_string())
+        .collect();
+    let idx = |n: &str| names.iter().position(|x| x == n).unwrap();
+    let locked = [
+        "subtalar_angle_r",
+        "mtp_angle_r",
+        "subtalar_angle_l",
+        "mtp_angle_l",
+        "wrist_flex_r",
+        "wrist_dev_r",
+        "wrist_flex_l",
+        "wrist_dev_l",
+    ];
+    let mut worst = 0.0f64;
+    for f in o["frames"].as_array().unwrap() {
+        for (c, acc) in f["acc"].as_object().unwrap() {
+            let a = floats(acc);
+            let scale = a.iter().fold(1.0f64, |s, x| s.max(x.abs())); // at least 1
+            for side in ["r", "l"] {
+                let d = a[idx(&format!("knee_angle_{side}_beta"))]
+                    - a[idx(&format!("knee_angle_{side}"))];
+                assert!(
+                    d.abs() <= 1e-10 * scale,
+                    "{c}: coupler {side} violated by {d}"
+                );
+                worst = worst.max(d.abs() / scale);
+            }
+            for l in locked {
+                assert!(
+                    a[idx(l)].abs() <= 1e-10 * scale,
+                    "{c}: lock {l}: {}",
+                    a[idx(l)]
+                );
+                worst = worst.max(a[idx(l)].abs() / scale);
+            }
+        }
+    }
+    println!("coupler and lock accelerations: worst {worst:.1e} relative");
+}
+
+#[test]
 fn gait10dof_iaa_matches_opensim() {
     let Some(shared) = common::shared_dir() else {
         return;
@@ -255,7 +328,7 @@ fn without_contact_the_total_is_forward_dynamics_with_the_measured_loads() {
             .map(|(a, b)| a + b)
             .collect();
         let mut udot = vec![0.0; m.n_coordinates()];
-        dynamics::forward_dynamics(m, &mut d, &tau, &mut udot).unwrap();
+        dynamics::forward_dynamics(m, &mut d, &k.q[r], &k.u[r], &tau, &mut udot).unwrap();
         let total = out.frames[i].acc.column(0);
         let scale = udot.iter().fold(1.0f64, |s, x| s.max(x.abs()));
         for k in 0..udot.len() {

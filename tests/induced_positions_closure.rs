@@ -195,7 +195,7 @@ fn simulate(m: &Model, on: [f64; 3], h: f64, steps: usize, every: usize) -> Vec<
         dynamics::update_velocities(m, &mut d, u);
         let tau = generalized(m, &d, q, forces(t, on), &mut s);
         let mut a = vec![0.0; 2];
-        dynamics::forward_dynamics(m, &mut d, &tau, &mut a).unwrap();
+        dynamics::forward_dynamics(m, &mut d, q, u, &tau, &mut a).unwrap();
         a
     };
     let (mut q, mut u) = (vec![0.4, -0.3], vec![-1.0, 2.0]);

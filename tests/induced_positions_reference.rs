@@ -18,16 +18,18 @@ struct Trial {
     model: &'static str,
     prefix: &'static str,
     grf: &'static str,
-    actuators: &'static str,
+    actuators: Option<&'static str>,
     side: Side,
     stride: usize,
+    /// Muscles with two active wraps at t0, whose OpenSim moment arms are stale there.
+    stale_two_wrap: &'static [&'static str],
 }
 
 fn analyze(shared: &Path, t: &Trial) -> Value {
     let d = shared.join("opensim/trials").join(t.dir);
     let iaa = IaaArgs {
         model: shared.join("opensim/models").join(t.model),
-        actuators: Some(d.join(t.actuators)),
+        actuators: t.actuators.map(|a| d.join(a)),
         kinematics: d.join(format!("{}_Kinematics_q.sto", t.prefix)),
         speeds: Some(d.join(format!("{}_Kinematics_u.sto", t.prefix))),
         accelerations: Some(d.join(format!("{}_Kinematics_dudt.sto", t.prefix))),
@@ -201,13 +203,41 @@ fn check(t: &Trial) {
         .map(|c| c["type"] == "rotational")
         .collect();
     check_decomposition(&o, &r, &rotational, &format!("{} actuators", t.dir));
-    check_decomposition(
-        &o["joint_moment_decomposition"],
-        &r["joint_moment_decomposition"],
-        &rotational,
-        &format!("{} joint moments", t.dir),
+    // (rajagopal2016_walk has no joint-moment reference.)
+    if !r["joint_moment_decomposition"].is_null() {
+        check_decomposition(
+            &o["joint_moment_decomposition"],
+            &r["joint_moment_decomposition"],
+            &rotational,
+            &format!("{} joint moments", t.dir),
+        );
+    }
+    // Joints spanned (|moment arm| > 1e-5 m at t0). Where two wraps are active OpenSim's moment
+    // arms come from stale tangent points and it reports gasmed_l about the hip, a joint the
+    // muscle does not cross (../shared/reference/README.md, "Path wrapping"); ours does not.
+    for (m, rv) in r["muscle_joints_spanned"].as_object().unwrap() {
+        let ov = &o["muscle_joints_spanned"][m];
+        if t.stale_two_wrap.contains(&m.as_str()) {
+            let without_hip: Vec<&Value> = rv
+                .as_array()
+                .unwrap()
+                .iter()
+                .filter(|j| *j != "hip")
+                .collect();
+            assert_eq!(
+                ov.as_array().unwrap().iter().collect::<Vec<_>>(),
+                without_hip,
+                "{m}"
+            );
+            assert!(rv.as_array().unwrap().iter().any(|j| j == "hip"), "{m}");
+        } else {
+            assert_eq!(ov, rv, "joints spanned by {m}");
+        }
+    }
+    assert_eq!(
+        o["muscle_joints_spanned"].as_object().unwrap().len(),
+        r["muscle_joints_spanned"].as_object().unwrap().len()
     );
-    assert_eq!(o["muscle_joints_spanned"], r["muscle_joints_spanned"]);
     // per unit force (Eq. 11)
     for (m, rv) in r["per_unit_force_at_t1"]["muscles"].as_object().unwrap() {
         let ov = &o["per_unit_force_at_t1"]["muscles"][m];
@@ -216,6 +246,11 @@ fn check(t: &Trial) {
                 <= 1e-6 * f(&rv["mean_force_N"]).abs().max(1.0)
         );
         for (c, v) in rv["per_newton"].as_object().unwrap() {
+            // A muscle with zero force has no value per newton (null on both sides).
+            if v.is_null() {
+                assert!(ov["per_newton"][c].is_null(), "{m} per newton {c}");
+                continue;
+            }
             let tol = 1e-4 / f(&rv["mean_force_N"]).abs().max(1e-3);
             assert!(
                 (f(&ov["per_newton"][c]) - f(v)).abs() <= tol,
@@ -232,9 +267,10 @@ fn gait2354_left_swing_matches_the_reference() {
         model: "gait2354_subject01.osim",
         prefix: "subject01_walk1",
         grf: "subject01_walk1_grf.xml",
-        actuators: "gait2354_CMC_Actuators.xml",
+        actuators: Some("gait2354_CMC_Actuators.xml"),
         side: Side::Left,
         stride: 1,
+        stale_two_wrap: &[],
     });
 }
 
@@ -245,8 +281,25 @@ fn gait10dof_right_swing_matches_the_reference() {
         model: "gait10dof18musc_subject01.osim",
         prefix: "walk_subject",
         grf: "subject01_walk_grf.xml",
-        actuators: "gait10dof_Reserve_Actuators.xml",
+        actuators: Some("gait10dof_Reserve_Actuators.xml"),
         side: Side::Right,
         stride: 2,
+        stale_two_wrap: &[],
+    });
+}
+
+/// The Rajagopal model (path wrapping, patella couplers, locks; knee flexion positive): the
+/// right swing, toe-off to the *maximum* of knee_angle_r.
+#[test]
+fn rajagopal2016_right_swing_matches_the_reference() {
+    check(&Trial {
+        dir: "rajagopal2016_walk",
+        model: "Rajagopal2016.osim",
+        prefix: "rajagopal2016_walk",
+        grf: "grf_walk.xml",
+        actuators: None,
+        side: Side::Right,
+        stride: 1,
+        stale_two_wrap: &["gasmed_l"],
     });
 }

@@ -291,3 +291,85 @@ fn wraps_agree_with_opensim() {
         failures.join("\n")
     );
 }
+
+/// End to end: each oracle model loaded by the model reader, its path computed by
+/// `geometry::path_geometry` (PathWraps, the choice of segment, the passes over several wraps),
+/// against OpenSim 4.6's `getLength` and `computeMomentArm` at every configuration. On a path
+/// with two or more PathWraps OpenSim's length sums stale tangent positions (see
+/// `geometry::muscle_path::apply_wraps`): there the reported `opensim_length` is compared with
+/// OpenSim's, and its moment arms (from the same stale positions) are not.
+#[test]
+fn paths_agree_with_opensim_end_to_end() {
+    use gaitdecomp::dynamics::{update_positions, Data};
+    use gaitdecomp::geometry::{path_geometry, PathScratch};
+    use gaitdecomp::model::Model;
+    let oracle: Value = serde_json::from_str(
+        &std::fs::read_to_string(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/tests/data/wrap_oracle.json"
+        ))
+        .unwrap(),
+    )
+    .unwrap();
+    let (mut worst_len, mut worst_ma, mut n_cfg, mut n_nan) = (0.0f64, 0.0f64, 0usize, 0usize);
+    for m in oracle["models"].as_array().unwrap() {
+        let file =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(m["file"].as_str().unwrap());
+        let model = Model::from_osim_file(&file).unwrap();
+        let (_, _, path) = model.paths().next().expect("one path");
+        let several = path.wraps.len() > 1;
+        let names: Vec<&str> = m["coordinates"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|c| c.as_str().unwrap())
+            .collect();
+        let mut data = Data::new(&model);
+        let mut scratch = PathScratch::new();
+        let mut g = vec![0.0; model.n_coordinates()];
+        for cfg in m["configurations"].as_array().unwrap() {
+            let mut q = vec![0.0; model.n_coordinates()];
+            for (name, v) in names.iter().zip(cfg["q"].as_array().unwrap()) {
+                q[model.coordinate_index(name).unwrap()] = f(v);
+            }
+            update_positions(&model, &mut data, &q);
+            let geo = path_geometry(&model, &data, path, &q, None, &mut scratch, Some(&mut g));
+            let label = format!("{} at q = {:?}", m["name"], cfg["q"]);
+            if cfg["length"].is_null() {
+                // OpenSim's own NaN (far-side ellipsoid wraps): ours is NaN too.
+                assert!(
+                    geo.opensim_length.is_nan(),
+                    "{label}: {}",
+                    geo.opensim_length
+                );
+                n_nan += 1;
+                continue;
+            }
+            let d = (geo.opensim_length - f(&cfg["length"])).abs();
+            assert!(
+                d <= 1e-9,
+                "{label}: length {} vs {}",
+                geo.opensim_length,
+                cfg["length"]
+            );
+            worst_len = worst_len.max(d);
+            let active = scratch.wraps().iter().filter(|w| w.active).count();
+            if !(several && active > 1) {
+                for (name, r) in names.iter().zip(cfg["moment_arms"].as_array().unwrap()) {
+                    let k = model.coordinate_index(name).unwrap();
+                    let d = (g[k] - f(r)).abs();
+                    assert!(
+                        d <= 1e-8,
+                        "{label}: moment arm about {name} {} vs {r}",
+                        g[k]
+                    );
+                    worst_ma = worst_ma.max(d);
+                }
+            }
+            n_cfg += 1;
+        }
+    }
+    println!(
+        "end to end, {n_cfg} configurations (+{n_nan} NaN in both): worst length {worst_len:.1e} m, moment arm {worst_ma:.1e} m"
+    );
+}

@@ -17,6 +17,7 @@ use crate::dynamics::spatial::{angular, linear, Motion};
 use crate::dynamics::spd::spd_inverse;
 use crate::dynamics::Data;
 use crate::error::InputError;
+use crate::model::constraint::CouplerRow;
 
 /// Multipliers of rows with a Jacobian norm below this (relative to the largest) are redundant
 /// (e.g. out-of-plane equations of a planar model) and set to zero.
@@ -24,6 +25,9 @@ const REDUNDANT_ROW: f64 = 1e-12;
 
 /// The `foot` of a locked coordinate's row.
 const LOCK: usize = usize::MAX;
+/// The `foot` of a coordinate coupler's row. Rows of the model's own constraints (locks and
+/// couplers) have a `foot` of at least this: no reaction on any foot.
+const COUPLER: usize = usize::MAX - 1;
 
 /// The enforced constraint rows of a frame, factored for repeated solves.
 #[derive(Debug, Clone, Default)]
@@ -64,13 +68,16 @@ pub(crate) struct Response {
 }
 
 impl ConstraintSystem {
-    /// Refills the system with the enforced equations of `feet` and the `locked` coordinates at
-    /// the state of `d`. `vel_acc`: each body's velocity-only spatial acceleration.
+    /// Refills the system with the enforced equations of `feet`, the `locked` coordinates and
+    /// the `couplers` at the state of `d`. `vel_acc`: each body's velocity-only spatial
+    /// acceleration.
+    #[allow(clippy::too_many_arguments)]
     pub fn build(
         &mut self,
         d: &Data,
         feet: &[FootContact],
         locked: &[usize],
+        couplers: &[CouplerRow],
         vel_acc: &[Motion],
         minv: &DMatrix<f64>,
         time: f64,
@@ -104,6 +111,15 @@ impl ConstraintSystem {
             self.g[start + k] = 1.0;
             self.rows.push((LOCK, Equation::Normal, Motion::zeros()));
             self.bias.push(0.0);
+        }
+        // u̇_dep − a·u̇_ind = s·f″·u_ind², i.e. G·u̇ = −b with b = −s·f″·u_ind².
+        for c in couplers {
+            let start = self.g.len();
+            self.g.resize(start + n, 0.0);
+            self.g[start + c.dependent] = 1.0;
+            self.g[start + c.independent] -= c.slope;
+            self.rows.push((COUPLER, Equation::Normal, Motion::zeros()));
+            self.bias.push(-c.curvature_term);
         }
 
         // Leave out redundant rows (compacting in place).
@@ -162,6 +178,7 @@ impl ConstraintSystem {
                 .iter()
                 .map(|r| match r.0 {
                     LOCK => "a locked coordinate".to_string(),
+                    COUPLER => "a coordinate coupler".to_string(),
                     f => format!("{} of contact {}", r.1.name(), f),
                 })
                 .collect();
@@ -224,7 +241,7 @@ impl ConstraintSystem {
             // R: each row's unit spatial force moved to its foot's origin.
             reset(&mut out.r, nr * m);
             for (i, (f, _, unit)) in self.rows.iter().enumerate() {
-                if *f == LOCK {
+                if *f >= COUPLER {
                     continue;
                 }
                 let slot = out

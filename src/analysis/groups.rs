@@ -190,11 +190,15 @@ pub fn anatomical_group(base: &str, overrides: &GroupOverrides) -> Option<String
 }
 
 /// Builds the paper-style groups (group name → member contributor names), in reporting order.
-/// `muscles`: the muscle contributors; `reserves`, `residuals`: CMC actuators by kind.
+/// `muscles`: the muscle contributors; `reserves`, `residuals`: CMC actuators by kind (their
+/// three groups are always listed, empty when the run has none, as the references do);
+/// `model_actuators`: the model's own non-muscle actuators (e.g. the Rajagopal arm and lumbar
+/// CoordinateActuators), in a group of their own when there are any.
 pub fn muscle_groups(
     muscles: &[MuscleInfo],
     reserves: &[String],
     residuals: &[String],
+    model_actuators: &[String],
     swing: Side,
     overrides: &GroupOverrides,
 ) -> Vec<(String, Vec<String>)> {
@@ -210,11 +214,17 @@ pub fn muscle_groups(
     );
     push("gravity", vec!["gravity".into()]);
     push("velocity_coriolis_centripetal", vec!["velocity".into()]);
-    push("reserves", reserves.to_vec());
-    push("residuals", residuals.to_vec());
+    out.push(("reserves".into(), reserves.to_vec()));
+    out.push(("residuals".into(), residuals.to_vec()));
     let mut rr = residuals.to_vec();
     rr.extend(reserves.iter().cloned());
-    push("reserves_plus_residuals", rr);
+    out.push(("reserves_plus_residuals".into(), rr));
+    let mut push = |name: &str, members: Vec<String>| {
+        if !members.is_empty() {
+            out.push((name.to_string(), members));
+        }
+    };
+    push("model_actuators", model_actuators.to_vec());
     let stance = swing.other();
     let mut group_names: Vec<String> = ANATOMICAL_GROUPS
         .iter()

@@ -365,14 +365,6 @@ fn joints_spanned(problem: &IaaProblem) -> BTreeMap<String, Vec<String>> {
     out
 }
 
-fn kind_of(f: &Force) -> &'static str {
-    match f {
-        Force::Muscle { .. } | Force::PathActuator { .. } => "muscle",
-        Force::CoordinateActuator { .. } => "reserve",
-        _ => "residual",
-    }
-}
-
 /// The document for one decomposition (actuators or joint moments).
 fn decomposition_json(
     problem: &IaaProblem,
@@ -652,16 +644,17 @@ pub fn analyze(
     if let Some((problem, run, ip)) = &actuator_part {
         let spanned = joints_spanned(problem);
         let mut muscles = Vec::new();
-        let (mut reserves, mut residuals) = (Vec::new(), Vec::new());
+        let (mut reserves, mut residuals, mut own) = (Vec::new(), Vec::new(), Vec::new());
         for &a in &problem.forces.actuators {
             let fe = &problem.model.forces[a];
-            match kind_of(&fe.force) {
-                "muscle" => muscles.push(MuscleInfo {
+            match fe.actuator_kind() {
+                Some("muscle") => muscles.push(MuscleInfo {
                     name: fe.name.clone(),
                     joints: spanned.get(&fe.name).cloned().unwrap_or_default(),
                 }),
-                "reserve" => reserves.push(fe.name.clone()),
-                _ => residuals.push(fe.name.clone()),
+                Some("reserve") => reserves.push(fe.name.clone()),
+                Some("residual") => residuals.push(fe.name.clone()),
+                _ => own.push(fe.name.clone()),
             }
         }
         for (g, members) in &overrides.custom {
@@ -679,7 +672,7 @@ pub fn analyze(
             }
         }
         let groups = if side.is_some() {
-            muscle_groups(&muscles, &reserves, &residuals, swing, overrides)
+            muscle_groups(&muscles, &reserves, &residuals, &own, swing, overrides)
         } else {
             vec![]
         };
@@ -701,7 +694,7 @@ pub fn analyze(
         let mut per = Map::new();
         for (j, &a) in problem.forces.actuators.iter().enumerate() {
             let fe = &problem.model.forces[a];
-            if kind_of(&fe.force) != "muscle" {
+            if fe.actuator_kind() != Some("muscle") {
                 continue;
             }
             let mut integral = 0.0;
@@ -900,8 +893,15 @@ fn summary_text(
         "initial knee velocity term",
         get("velocity_term_initial_speed"),
     );
-    let actuators = get("all_muscles").map(|m| m + get("reserves_plus_residuals").unwrap_or(0.0));
-    out += &line("all actuators (muscles + reserves)", actuators);
+    let actuators = get("all_muscles").map(|m| {
+        m + get("reserves_plus_residuals").unwrap_or(0.0) + get("model_actuators").unwrap_or(0.0)
+    });
+    let label = if get("model_actuators").is_some() {
+        "all actuators (muscles, reserves, model's)"
+    } else {
+        "all actuators (muscles + reserves)"
+    };
+    out += &line(label, actuators);
     out += &line("all muscles", get("all_muscles"));
     out += &line("all net joint moments", get("all_joint_moments"));
     out += &line(

@@ -430,6 +430,7 @@ pub fn joint_moment_model(model: &Model) -> Model {
                 coordinate: k,
                 optimal_force: 1.0,
             },
+            from_actuator_file: false,
         })
         .collect();
     m
@@ -709,10 +710,8 @@ fn constraint_name(body: &str) -> String {
 
 fn actuator_kind(f: &ForceElement, joint_moments: bool) -> &'static str {
     match f.force {
-        Force::Muscle { .. } | Force::PathActuator { .. } => "muscle",
         Force::CoordinateActuator { .. } if joint_moments => "joint_moment",
-        Force::CoordinateActuator { .. } => "reserve",
-        _ => "residual",
+        _ => f.actuator_kind().unwrap_or("passive"),
     }
 }
 

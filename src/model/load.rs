@@ -9,6 +9,7 @@ use std::collections::HashMap;
 use nalgebra::{Matrix3, Vector3};
 use roxmltree::{Document, Node};
 
+use crate::model::constraint::CoordinateCoupler;
 use crate::model::error::{ModelError, ModelErrorKind};
 use crate::model::force::{Force, MuscleParameters};
 use crate::model::function::Function;
@@ -16,6 +17,7 @@ use crate::model::path::{GeometryPath, PathPoint, PathPointKind};
 use crate::model::types::{
     Body, Coordinate, ForceElement, Joint, Mobilizer, MobilizerAxis, Model, MotionType, Transform,
 };
+use crate::model::wrap::{wrap_object_from_xml, PathWrap, WrapMethod, WrapObject};
 use crate::model::xml;
 
 use ModelErrorKind::{Invalid, MissingReference, Unsupported};
@@ -101,7 +103,10 @@ pub fn add_actuator_file(model: &mut Model, text: &str) -> Result<(), ModelError
                         format!("a force named '{}' is already in the model", f.name),
                     ));
                 }
-                added.push(f);
+                added.push(ForceElement {
+                    from_actuator_file: true,
+                    ..f
+                });
             }
         }
     }
@@ -182,6 +187,7 @@ struct Loader {
     frames: HashMap<String, FrameInfo>,
     /// Coordinate name → global index (CoordinateSet order).
     coordinate_index: HashMap<String, usize>,
+    wrap_objects: Vec<WrapObject>,
     warnings: Vec<String>,
 }
 
@@ -241,6 +247,7 @@ impl Loader {
         let mut pending: Vec<PendingFrame> = Vec::new();
         if let Some(g) = xml::child(m, "Ground") {
             self.collect_component_frames(g, "/ground", &mut pending)?;
+            self.wrap_object_set(g, 0)?;
         }
         if let Some(set) = xml::child(m, "BodySet") {
             for b in set_objects(set) {
@@ -299,11 +306,13 @@ impl Loader {
         let joints = self.order_joints(m, joints, &mut coordinates)?;
 
         // Sets that must be empty for the model to be the one we compute.
-        refuse_nonempty(
-            m,
-            "ConstraintSet",
-            "constraints (e.g. CoordinateCouplerConstraint) are not supported yet",
-        )?;
+        let couplers = match xml::child(m, "ConstraintSet") {
+            Some(set) => set_objects(set)
+                .into_iter()
+                .map(|c| self.constraint(c, &coordinates))
+                .collect::<Result<Vec<_>, _>>()?,
+            None => Vec::new(),
+        };
         refuse_nonempty(
             m,
             "ContactGeometrySet",
@@ -341,7 +350,86 @@ impl Loader {
             joints,
             coordinates,
             forces,
+            couplers,
+            wrap_objects: self.wrap_objects,
             warnings: self.warnings,
+        })
+    }
+
+    /// One element of the ConstraintSet: a CoordinateCouplerConstraint, or a precise refusal.
+    fn constraint(
+        &self,
+        c: Node,
+        coordinates: &[Coordinate],
+    ) -> Result<CoordinateCoupler, ModelError> {
+        let tag = c.tag_name().name();
+        if tag != "CoordinateCouplerConstraint" {
+            return Err(ModelError::at(
+                Unsupported,
+                c,
+                format!("constraint type {tag} is not supported (only CoordinateCouplerConstraint is)"),
+            )
+            .with_hint("remove the constraint, or replace it by a CoordinateCouplerConstraint if it couples coordinates"));
+        }
+        let enforced = match xml::child(c, "isEnforced") {
+            Some(n) => xml::bool_value(n)?,
+            None => !xml::child_bool_or(c, "isDisabled", false)?,
+        };
+        let coordinate = |tag: &str| -> Result<usize, ModelError> {
+            let n = xml::require_child(c, tag)?;
+            let names: Vec<&str> = xml::text(n).split_whitespace().collect();
+            match names.as_slice() {
+                [one] => self.coordinate_index.get(*one).copied().ok_or_else(|| {
+                    ModelError::at(
+                        MissingReference,
+                        n,
+                        format!("coordinate '{one}' is not in the model"),
+                    )
+                }),
+                [] => Err(ModelError::at(Invalid, n, "no coordinate named")),
+                _ => Err(ModelError::at(
+                    Unsupported,
+                    n,
+                    format!(
+                        "a coupler with {} independent coordinates is not supported yet (one is)",
+                        names.len()
+                    ),
+                )),
+            }
+        };
+        let independent = coordinate("independent_coordinate_names")?;
+        let dependent = coordinate("dependent_coordinate_name")?;
+        if independent == dependent {
+            return Err(ModelError::at(
+                Invalid,
+                c,
+                "the dependent coordinate is also the independent one",
+            ));
+        }
+        let holder = xml::require_child(c, "coupled_coordinates_function")?;
+        let function = Function::from_parent_xml(holder)?
+            .ok_or_else(|| ModelError::at(Invalid, holder, "no function given for the coupler"))?;
+        let scale_factor = xml::child_f64_or(c, "scale_factor", 1.0)?;
+        if !scale_factor.is_finite() {
+            return Err(ModelError::at(Invalid, c, "scale_factor is not finite"));
+        }
+        if enforced && (coordinates[dependent].locked || coordinates[dependent].prescribed) {
+            return Err(ModelError::at(
+                Unsupported,
+                c,
+                format!(
+                    "the dependent coordinate '{}' is also locked: the two constraints conflict",
+                    coordinates[dependent].name
+                ),
+            ));
+        }
+        Ok(CoordinateCoupler {
+            name: xml::name(c).to_string(),
+            enforced,
+            dependent,
+            independent,
+            function,
+            scale_factor,
         })
     }
 
@@ -427,15 +515,25 @@ impl Loader {
             },
         );
         self.collect_component_frames(b, &path, pending)?;
-        if let Some(w) = xml::child(b, "WrapObjectSet") {
-            if let Some(o) = xml::child(w, "objects") {
-                let n = xml::elements(o).count();
-                if n > 0 {
-                    self.warnings.push(format!(
-                        "body '{name}' has {n} wrap objects; no path uses them"
-                    ));
-                }
+        self.wrap_object_set(b, idx)?;
+        Ok(())
+    }
+
+    /// The wrap objects of a body (or of ground).
+    fn wrap_object_set(&mut self, b: Node, body: usize) -> Result<(), ModelError> {
+        let Some(set) = xml::child(b, "WrapObjectSet") else {
+            return Ok(());
+        };
+        for w in set_objects(set) {
+            let object = wrap_object_from_xml(w, body)?;
+            if self.wrap_objects.iter().any(|o| o.name == object.name) {
+                return Err(ModelError::at(
+                    Invalid,
+                    w,
+                    format!("wrap object name '{}' is used twice", object.name),
+                ));
             }
+            self.wrap_objects.push(object);
         }
         Ok(())
     }
@@ -880,6 +978,7 @@ impl Loader {
             class,
             applies_force,
             force,
+            from_actuator_file: false,
         }))
     }
 
@@ -906,16 +1005,10 @@ impl Loader {
                 "no <GeometryPath> (other path types, e.g. FunctionBasedPath, are not supported)",
             )
         })?;
-        if let Some(w) = xml::child(gp, "PathWrapSet") {
-            if let Some(o) = xml::child(w, "objects") {
-                if let Some(first) = xml::elements(o).next() {
-                    return Err(ModelError::at(
-                        Unsupported,
-                        first,
-                        "wrapping of muscle paths (PathWrap) is not supported yet",
-                    )
-                    .with_hint("remove the path's wrap objects if the analysis allows it"));
-                }
+        let mut wraps = Vec::new();
+        if let Some(set) = xml::child(gp, "PathWrapSet") {
+            for w in set_objects(set) {
+                wraps.push(self.path_wrap(w)?);
             }
         }
         let pps = xml::require_child(gp, "PathPointSet")?;
@@ -1006,7 +1099,76 @@ impl Loader {
                 format!("a path needs at least 2 points, found {}", points.len()),
             ));
         }
-        Ok(GeometryPath { points })
+        for (w, node) in wraps.iter().zip(
+            xml::child(gp, "PathWrapSet")
+                .map(set_objects)
+                .unwrap_or_default(),
+        ) {
+            for r in w.range {
+                if r > points.len() as i32 {
+                    return Err(ModelError::at(
+                        Invalid,
+                        node,
+                        format!(
+                            "range {} {} names a path point past the last of {}",
+                            w.range[0],
+                            w.range[1],
+                            points.len()
+                        ),
+                    )
+                    .with_hint("range is 1-based; -1 -1 wraps over the whole path"));
+                }
+            }
+        }
+        Ok(GeometryPath { points, wraps })
+    }
+
+    /// A `<PathWrap>`: its wrap object (by name, on any body), method and point range.
+    fn path_wrap(&self, w: Node) -> Result<PathWrap, ModelError> {
+        if w.tag_name().name() != "PathWrap" {
+            return Err(ModelError::at(
+                Unsupported,
+                w,
+                format!(
+                    "<{}> in a PathWrapSet is not supported",
+                    w.tag_name().name()
+                ),
+            ));
+        }
+        let name = xml::child_text(w, "wrap_object").unwrap_or("").trim();
+        let object = self
+            .wrap_objects
+            .iter()
+            .position(|o| o.name == name)
+            .ok_or_else(|| {
+                ModelError::at(
+                    MissingReference,
+                    w,
+                    format!("wrap object '{name}' is not on any body of the model"),
+                )
+            })?;
+        let method = match xml::child(w, "method") {
+            Some(n) if !xml::text(n).is_empty() => {
+                WrapMethod::parse(xml::text(n)).map_err(|e| ModelError::at(Invalid, n, e))?
+            }
+            _ => WrapMethod::Hybrid,
+        };
+        let range = match xml::child(w, "range") {
+            Some(r) => {
+                let v = xml::f64_array(r, 2)?;
+                if v.iter().any(|x| x.fract() != 0.0) {
+                    return Err(ModelError::at(Invalid, r, "range must be two integers"));
+                }
+                [v[0] as i32, v[1] as i32]
+            }
+            None => [-1, -1],
+        };
+        Ok(PathWrap {
+            name: xml::name(w).to_string(),
+            object,
+            method,
+            range,
+        })
     }
 }
 

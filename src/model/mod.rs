@@ -1,5 +1,6 @@
 //! Model loading: OpenSim `.osim` documents into an immutable, validated [`Model`].
 
+pub mod constraint;
 pub mod error;
 pub mod force;
 pub mod function;

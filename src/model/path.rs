@@ -3,6 +3,7 @@
 use nalgebra::{Matrix3, Vector3};
 
 use crate::model::function::Function;
+use crate::model::wrap::PathWrap;
 
 /// How a path point's location and activity are defined.
 #[derive(Debug, Clone, PartialEq)]
@@ -34,8 +35,9 @@ pub struct PathPoint {
     pub kind: PathPointKind,
 }
 
-/// An ordered path of points (no wrapping: wrap objects are refused at load time).
+/// An ordered path of points, with the wrap objects it may wrap over (in PathWrapSet order).
 #[derive(Debug, Clone, PartialEq)]
 pub struct GeometryPath {
     pub points: Vec<PathPoint>,
+    pub wraps: Vec<PathWrap>,
 }

@@ -9,9 +9,11 @@
 
 use nalgebra::{Matrix3, Rotation3, Vector3};
 
+use crate::model::constraint::CoordinateCoupler;
 use crate::model::force::Force;
 use crate::model::function::Function;
 use crate::model::path::GeometryPath;
+use crate::model::wrap::WrapObject;
 
 /// A rigid transform: `p_parent = translation + rotation · p_child`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -159,6 +161,26 @@ pub struct ForceElement {
     pub class: String,
     pub applies_force: bool,
     pub force: Force,
+    /// Added from a CMC/RRA actuator file (reserves and residuals), not the model's own.
+    pub from_actuator_file: bool,
+}
+
+impl ForceElement {
+    /// What the actuator is, in the words of the IAA references (`actuators[].kind`): a muscle
+    /// (any path actuator), a CMC reserve (a CoordinateActuator of an actuator file) or residual
+    /// (its Point/TorqueActuators), or one of the model's own CoordinateActuators, Point- or
+    /// TorqueActuators. `None` for passive elements.
+    pub fn actuator_kind(&self) -> Option<&'static str> {
+        Some(match (&self.force, self.from_actuator_file) {
+            (Force::Muscle { .. } | Force::PathActuator { .. }, _) => "muscle",
+            (Force::CoordinateActuator { .. }, true) => "reserve",
+            (Force::PointActuator { .. } | Force::TorqueActuator { .. }, true) => "residual",
+            (Force::CoordinateActuator { .. }, false) => "coordinate_actuator",
+            (Force::PointActuator { .. }, false) => "point_actuator",
+            (Force::TorqueActuator { .. }, false) => "torque_actuator",
+            _ => return None,
+        })
+    }
 }
 
 /// A loaded, validated OpenSim model.
@@ -171,6 +193,10 @@ pub struct Model {
     pub joints: Vec<Joint>,
     pub coordinates: Vec<Coordinate>,
     pub forces: Vec<ForceElement>,
+    /// The ConstraintSet's CoordinateCouplerConstraints (enforced or not, file order).
+    pub couplers: Vec<CoordinateCoupler>,
+    /// Every body's wrap objects (paths refer to them by index).
+    pub wrap_objects: Vec<WrapObject>,
     /// Non-mechanical parts that were ignored (markers, geometry, controllers, ...).
     pub warnings: Vec<String>,
 }
@@ -199,6 +225,16 @@ impl Model {
 
     pub fn force_index(&self, name: &str) -> Option<usize> {
         self.forces.iter().position(|f| f.name == name)
+    }
+
+    /// The enforced couplers.
+    pub fn enforced_couplers(&self) -> impl Iterator<Item = &CoordinateCoupler> {
+        self.couplers.iter().filter(|c| c.enforced)
+    }
+
+    /// The enforced coupler whose dependent coordinate is `k`, if any.
+    pub fn coupler_of(&self, k: usize) -> Option<&CoordinateCoupler> {
+        self.enforced_couplers().find(|c| c.dependent == k)
     }
 
     pub fn total_mass(&self) -> f64 {

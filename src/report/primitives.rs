@@ -7,7 +7,7 @@ use nalgebra::DVector;
 use serde_json::{json, Map, Value};
 
 use crate::dynamics::{self, center_of_mass, Data};
-use crate::geometry::{path_geometry, PathScratch};
+use crate::geometry::{path_geometry, CouplingVectors, PathScratch};
 use crate::model::Model;
 
 /// Moment arms at or below this magnitude (m) are left out, as in the reference layout.
@@ -33,6 +33,7 @@ pub struct Evaluator<'m> {
     v: DVector<f64>,
     tau: DVector<f64>,
     gen_force: Vec<f64>,
+    moment_arm: Vec<f64>,
 }
 
 impl<'m> Evaluator<'m> {
@@ -46,6 +47,7 @@ impl<'m> Evaluator<'m> {
             v: DVector::zeros(n),
             tau: DVector::zeros(n),
             gen_force: vec![0.0; n],
+            moment_arm: vec![0.0; n],
         }
     }
 
@@ -207,27 +209,63 @@ impl<'m> Evaluator<'m> {
                     "R_parent_child": mat3(&r_pc),
                 }),
             );
-            if j.name.starts_with("knee") && j.coordinates.len() == 1 {
-                // d(child origin in parent)/dq: the velocity of the child origin relative to the
-                // parent per unit speed of the knee coordinate, in the parent frame.
-                let k = j.coordinates[0];
-                let s = d.motion[k];
-                let v = crate::dynamics::spatial::point_velocity(&s, &d.body_origin[j.child_body]);
+        }
+        // Knees: the joint driven by knee_angle_<side> (its child, the tibia), and any body moved
+        // by a coordinate coupled to it (the Rajagopal patella), each relative to the femur, with
+        // d(origin)/d(knee angle) along the coupling vector (the patella follows the knee).
+        let coupling = CouplingVectors::new(m, f.q);
+        for (k, c) in m.coordinates.iter().enumerate() {
+            let Some(side) = c.name.strip_prefix("knee_angle_") else {
+                continue;
+            };
+            if side.contains('_') {
+                continue;
+            }
+            let knee_joint = &m.joints[c.joint];
+            let femur = knee_joint.parent_body;
+            let (rp, pp) = (d.body_rotation[femur], d.body_origin[femur]);
+            let direction: Vec<(usize, f64)> = match coupling.of(k) {
+                Some(col) => col.to_vec(),
+                None => vec![(k, 1.0)],
+            };
+            let mut e = Map::new();
+            for j in joints_in_file_order(m) {
+                let moved_by_knee = j
+                    .coordinates
+                    .iter()
+                    .any(|x| direction.iter().any(|(y, _)| x == y));
+                if !moved_by_knee || j.parent_body != femur {
+                    continue;
+                }
+                let body = j.child_body;
+                let origin_in_parent = rp.transpose() * (d.body_origin[body] - pp);
+                let r_pc = rp.transpose() * d.body_rotation[body];
+                // d(child origin in parent)/dq: its velocity relative to the parent per unit
+                // speed along the coupling vector, in the parent frame.
+                let mut v = nalgebra::Vector3::zeros();
+                for &(x, w) in &direction {
+                    if d.body_coordinates[body].contains(&x) {
+                        v += w * crate::dynamics::spatial::point_velocity(
+                            &d.motion[x],
+                            &d.body_origin[body],
+                        );
+                    }
+                }
                 let dv = rp.transpose() * v;
-                let child = strip_side(&m.bodies[j.child_body].name);
-                let parent = strip_side(&m.bodies[j.parent_body].name);
-                let coord = strip_side(&m.coordinates[k].name);
-                let mut e = Map::new();
+                let child = strip_side(&m.bodies[body].name);
+                let parent = strip_side(&m.bodies[femur].name);
                 e.insert(
                     format!("{child}_origin_in_{parent}_m"),
                     json!(vec3(&origin_in_parent)),
                 );
                 e.insert(format!("R_{parent}_{child}"), json!(mat3(&r_pc)));
                 e.insert(
-                    format!("d_{child}_origin_in_{parent}_d_{coord}_m_per_rad_fd"),
+                    format!("d_{child}_origin_in_{parent}_d_knee_angle_m_per_rad_fd"),
                     json!(vec3(&dv)),
                 );
-                knees.insert(j.name.clone(), Value::Object(e));
+            }
+            if !e.is_empty() {
+                knees.insert(format!("knee_{side}"), Value::Object(e));
             }
         }
         out.insert("joints".into(), Value::Object(joints));
@@ -245,21 +283,48 @@ impl<'m> Evaluator<'m> {
                 &mut self.scratch,
                 Some(&mut self.gen_force),
             );
-            let mut ma = Map::new();
-            for (c, g) in m.coordinates.iter().zip(&self.gen_force) {
-                if g.abs() > MOMENT_ARM_REPORT_THRESHOLD {
-                    ma.insert(c.name.clone(), json!(g));
+            coupling.moment_arms(&self.gen_force, &mut self.moment_arm);
+            let listed = |values: &[f64]| {
+                let mut map = Map::new();
+                for (c, g) in m.coordinates.iter().zip(values) {
+                    if g.abs() > MOMENT_ARM_REPORT_THRESHOLD {
+                        map.insert(c.name.clone(), json!(g));
+                    }
                 }
+                map
+            };
+            let ma = listed(&self.moment_arm);
+            let gf = listed(&self.gen_force);
+            let mut entry = json!({
+                "length_m": geo.length,
+                "lengthening_speed_m_per_s": geo.lengthening_speed,
+                "moment_arm_m": Value::Object(ma),
+                "generalized_force_per_unit_tension": Value::Object(gf),
+            });
+            if !path.wraps.is_empty() {
+                let wraps: Vec<Value> = path
+                    .wraps
+                    .iter()
+                    .zip(self.scratch.wraps())
+                    .map(|(pw, st)| {
+                        let object = &m.wrap_objects[pw.object];
+                        let mut w = json!({
+                            "path_wrap": pw.name,
+                            "wrap_object": object.name,
+                            "wrap_body": m.bodies[object.body].name,
+                            "active": st.active,
+                        });
+                        if st.active {
+                            w["tangent_point_1_in_wrap_body_m"] = json!(vec3(&st.r1_in_body));
+                            w["tangent_point_2_in_wrap_body_m"] = json!(vec3(&st.r2_in_body));
+                            w["arc_length_m"] = json!(st.arc_length);
+                        }
+                        w
+                    })
+                    .collect();
+                entry["path_wraps"] = Value::Array(wraps);
             }
-            muscles.insert(
-                fe.name.clone(),
-                json!({
-                    "length_m": geo.length,
-                    "lengthening_speed_m_per_s": geo.lengthening_speed,
-                    "moment_arm_m": Value::Object(ma.clone()),
-                    "generalized_force_per_unit_tension": Value::Object(ma),
-                }),
-            );
+            muscles.insert(fe.name.clone(), entry);
         }
         out.insert("muscles".into(), Value::Object(muscles));
         Value::Object(out)

@@ -4,7 +4,7 @@ use crate::error::InputError;
 use crate::io::storage::{
     check_rate_unit, resolve_angle_unit, AngleResolution, AngleUnit, Storage,
 };
-use crate::model::Model;
+use crate::model::{Model, MotionType};
 
 /// Time series of generalized coordinates, speeds and accelerations, in CoordinateSet order,
 /// SI units (rad, m; rad/s, m/s; rad/s², m/s²).
@@ -36,10 +36,13 @@ impl Kinematics {
         udot: Option<Storage>,
         declared: Option<AngleUnit>,
     ) -> Result<Kinematics, crate::error::Error> {
+        // OpenSim converts only MotionType Rotational columns between degrees and radians
+        // (SimbodyEngine::convertDegreesToRadians): a Coupled coordinate such as the Rajagopal
+        // patella's knee_angle_r_beta is an angle, but its columns are always in radians.
         let rotational: Vec<&str> = model
             .coordinates
             .iter()
-            .filter(|c| c.is_rotational)
+            .filter(|c| c.motion_type == MotionType::Rotational)
             .map(|c| c.name.as_str())
             .collect();
         let angle_unit = resolve_angle_unit(&q, &rotational, declared)?;
@@ -70,6 +73,7 @@ impl Kinematics {
         let mut qv = vec![vec![0.0; nc]; n];
         let mut uv = vec![vec![0.0; nc]; n];
         let mut av = udot_s.as_ref().map(|_| vec![vec![0.0; nc]; n]);
+        let mut implied = Vec::new();
         for (k, c) in model.coordinates.iter().enumerate() {
             match q.column(&c.name) {
                 Some(col) => {
@@ -77,6 +81,7 @@ impl Kinematics {
                         qv[r][k] = *v;
                     }
                 }
+                None if model.coupler_of(k).is_some() => implied.push((k, 0)),
                 None if c.locked => {
                     warnings.push(format!(
                         "locked coordinate '{}' is not in {}: held at its default value {}",
@@ -98,7 +103,10 @@ impl Kinematics {
                     .into())
                 }
             }
-            for (store, out) in [(&u_s, Some(&mut uv)), (&udot_s, av.as_mut())] {
+            for (which, (store, out)) in [(&u_s, Some(&mut uv)), (&udot_s, av.as_mut())]
+                .into_iter()
+                .enumerate()
+            {
                 if let (Some(s), Some(out)) = (store, out) {
                     match s.column(&c.name) {
                         Some(col) => {
@@ -107,6 +115,7 @@ impl Kinematics {
                             }
                         }
                         None if c.locked => {}
+                        None if model.coupler_of(k).is_some() => implied.push((k, which + 1)),
                         None => return Err(InputError::new(
                             "missing-coordinate",
                             format!("model coordinate '{}' has no column", c.name),
@@ -119,6 +128,37 @@ impl Kinematics {
                     }
                 }
             }
+        }
+        // Coupler-dependent coordinates the files leave out follow their coupler exactly (what
+        // OpenSim's assembly gives them).
+        // (`implied`: (coordinate, 0 = q / 1 = u / 2 = u̇) per missing column.)
+        for &(k, which) in &implied {
+            let c = model
+                .coupler_of(k)
+                .expect("implied coordinates have a coupler");
+            let i = c.independent;
+            for r in 0..n {
+                let udot = av.as_ref().map_or(0.0, |a| a[r][i]);
+                let [q, u, a] = c.implied(qv[r][i], uv[r][i], udot);
+                match which {
+                    0 => qv[r][k] = q,
+                    1 => uv[r][k] = u,
+                    _ => {
+                        if let Some(av) = av.as_mut() {
+                            av[r][k] = a;
+                        }
+                    }
+                }
+            }
+            let file = match which {
+                0 => &q.source,
+                1 => &u_s.as_ref().expect("speeds given").source,
+                _ => &udot_s.as_ref().expect("accelerations given").source,
+            };
+            warnings.push(format!(
+                "coupled coordinate '{}' is not in {file}: computed from '{}' by coupler '{}'",
+                model.coordinates[k].name, model.coordinates[i].name, c.name
+            ));
         }
         let mut ignored: Vec<String> = q
             .labels
