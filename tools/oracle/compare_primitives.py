@@ -21,6 +21,9 @@ Options:
                           decision is checked, and on disagreement the run is repeated with --angles)
     --gaitdecomp PATH     binary (default target/release/gaitdecomp)
     --dump-oracle PATH    write the oracle's frames as JSON in the primitives.json layout
+    --dump-listed-above X in that file, list moment arms and generalized forces per unit tension
+                          only where |value| > X (the references' rule, X = 1e-9; default: all)
+    --dump-compact        write that file without indentation
     --verbose             print the worst entity of every quantity
 
 Exit status 0 when every quantity is within the tolerance of ../shared/reference/README.md, 1 when
@@ -34,7 +37,11 @@ What the oracle computes (OpenSim 4.6 Python API only; nothing is taken from gai
   if it drives a rotation TransformAxis (rotation1..3) of a CustomJoint, or, for other joint
   types, if its MotionType is Rotational (the gait2392 pelvis translations report "Coupled" and
   the knee angle also drives the tibia translations: classification by axis handles both).
-  Rotational columns are converted deg -> rad when --angles deg.
+  Rotational columns are converted deg -> rad when --angles deg, except a coordinate whose
+  MotionType is Coupled (the Rajagopal/LaiUhlrich patella's knee_angle_*_beta, the dependent
+  coordinate of a CoordinateCouplerConstraint): OpenSim converts only MotionType Rotational
+  columns (SimbodyEngine::scaleRotationalDofColumns), so those columns are radians in any file.
+  (On models without couplers both rules pick the same columns.)
 * Locked coordinates: get their file value (and file speed/acceleration); when absent from a file
   the default value (speed/acceleration 0). Coordinate.setValue() REFUSES to change a locked
   coordinate ("coordinate ... is locked. Unable to change its value.", value unchanged) unless
@@ -60,16 +67,44 @@ What the oracle computes (OpenSim 4.6 Python API only; nothing is taken from gai
                 (= M udot - G - V); cross-checked against InverseDynamicsSolver.solve(s, udot)
     joints      child_base_frame.findTransformBetween(s, parent_base_frame) (= X_parent_child)
     knee        the same for knee_* joints; d(tibia origin in femur)/d(knee angle) by central
-                differences, step 1e-6 rad (as the references)
+                differences, step 1e-6 rad (as the references). A model whose knee_angle_<side>
+                drives a joint not named knee_* (the walker knee) gets "knee_<side>" built from the
+                coordinate instead: every joint whose parent is that joint's parent (the femur)
+                and that is driven by the knee angle or by a coordinate coupled to it (the
+                patella), each as <child>_origin_in_<parent>_m, R_<parent>_<child> and
+                d_<child>_origin_in_<parent>_d_knee_angle_m_per_rad_fd, the central difference
+                moving the knee angle and its coupler-dependent coordinates along the coupler
+                (q_d = s f(q_knee +- h)), as the rajagopal2016_walk reference does
     muscles     every PathActuator of the ForceSet: getLength, getLengtheningSpeed,
                 computeMomentArm for every coordinate; generalized force per unit tension =
-                J^T (GeometryPath.addInEquivalentForces(tension 1) body forces) + its mobility forces
+                J^T (GeometryPath.addInEquivalentForces(tension 1) body forces) + its mobility forces.
+                With a CoordinateCouplerConstraint computeMomentArm is c(k) . g (MomentArmSolver::
+                computeCouplingVector: c(knee) = e_knee + s f' e_beta, c(beta) = e_beta + e_knee/(s f')),
+                so moment arm != gen. force per unit tension for the coupled coordinates: expected
+    wraps       per muscle with PathWraps (frame "wraps", the rajagopal2016_walk layout):
+                GeometryPath.getCurrentPath (names; a wrap's points as <wrap object>#1, #2) and per
+                PathWrap whether its two PathWrapPoints are in it; for an active one the tangent
+                points PathWrapPoint.getLocation (frame of the wrap object's body), the largest
+                distance between getLocationInGround and the body pose times getLocation
+                (ground_vs_body_location_mismatch_m: > 0 only with >= 2 active wraps, see below),
+                the arc length (getWrapLength of the second point) and the path points around it
 * Self-checks of the oracle itself are printed too (ID solver vs residual, gen. force per unit
-  tension vs moment arm, lengthening speed vs -sum r u, symmetry of M).
+  tension vs moment arm on coordinates without a coupler, moment arm vs coupling vector . gen.
+  force when there are couplers, lengthening speed vs -sum r u over the coordinates that are not
+  coupler-dependent, symmetry of M). Muscles with two or more active wraps are left out of the
+  lengthening-speed check (see below).
+
+Muscles with two or more active PathWraps at a frame (the LaiUhlrich/Rajagopal gastrocnemii): there
+OpenSim's length, lengthening speed and moment arms are not those of its own final path (with >= 2
+wraps GeometryPath::applyWrapObjects iterates, and PathWrapPoint::setLocation does not invalidate
+the ground-position cache that the first pass filled: ../shared/reference/README.md, "Path
+wrapping"), so those muscle-frames are compared by wrap activity, tangent points and arc lengths
+only, and counted.
 
 Comparison: per quantity the maximum deviation over frames and entries, the tolerance (README
 "Tolerances"; mass matrix: deviation / max|M| per frame; generalized forces: deviation /
-max(1, max|oracle vector|) per frame), and where the maximum occurred.
+max(1, max|oracle vector|) per frame), and where the maximum occurred. Wrap activity counts the
+PathWraps whose state differs (tolerance 0).
 """
 
 import argparse
@@ -108,11 +143,16 @@ TOLERANCES = {
     "joint R_parent_child": (1e-9, "abs"),
     "knee tibia origin in femur": (1e-9, "abs"),
     "knee R_femur_tibia": (1e-9, "abs"),
+    "knee patella origin in femur": (1e-9, "abs"),
+    "knee R_femur_patella": (1e-9, "abs"),
     "knee d(origin)/d(angle) (fd)": (1e-7, "abs"),
     "muscle length": (1e-9, "abs"),
     "lengthening speed": (1e-9, "abs"),
     "moment arm": (1e-8, "abs"),
     "gen. force per unit tension": (1e-8, "abs"),
+    "wrap activity (PathWraps differing)": (0, "abs"),
+    "wrap tangent point (wrap body)": (1e-9, "abs"),
+    "wrap arc length": (1e-9, "abs"),
 }
 
 
@@ -200,6 +240,10 @@ class Oracle:
         self.coords = [m.getCoordinateSet().get(i) for i in range(m.getCoordinateSet().getSize())]
         self.names = [c.getName() for c in self.coords]
         self.rotational = classify_rotational(m)
+        # columns converted deg -> rad: rotational ones, except MotionType Coupled (see header)
+        self.converted = {c.getName(): self.rotational[c.getName()] and c.getMotionType() != 3
+                          for c in self.coords}
+        self.couplers = self._couplers()
         self.bodies = [m.getBodySet().get(i) for i in range(m.getBodySet().getSize())]
         self.nb = 1 + max(b.getMobilizedBodyIndex() for b in self.bodies)
         self.nu = s.getNU()
@@ -211,8 +255,44 @@ class Oracle:
             pa = osim.PathActuator.safeDownCast(f)
             if pa is not None:
                 self.muscles.append(pa)
+        self.has_wraps = any(pa.getGeometryPath().getWrapSet().getSize() > 0 for pa in self.muscles)
         self.joints = [m.getJointSet().get(i) for i in range(m.getJointSet().getSize())]
         self.gravity = vec3(m.getGravity())
+
+    def _couplers(self):
+        """Enforced CoordinateCouplerConstraints: [(name, dependent, independent, scale, function)]."""
+        out = []
+        for c in self.model.getConstraintSet():
+            cc = osim.CoordinateCouplerConstraint.safeDownCast(c)
+            if cc is None or not cc.get_isEnforced():
+                continue
+            ind = cc.getIndependentCoordinateNames()
+            if ind.getSize() != 1:
+                sys.exit(f"coupler {cc.getName()}: {ind.getSize()} independent coordinates (oracle handles one)")
+            scale = float(cc.getPropertyByName("scale_factor").toString())
+            out.append((cc.getName(), cc.getDependentCoordinateName(), ind.get(0), scale, cc.getFunction()))
+        return out
+
+    @staticmethod
+    def coupler_value(fn, x, order):
+        """f, f' or f'' of a coupler function at x."""
+        v = osim.Vector(1, x)
+        if order == 0:
+            return fn.calcValue(v)
+        d = osim.StdVectorInt()
+        for _ in range(order):
+            d.append(0)
+        return fn.calcDerivative(d, v)
+
+    def coupling_vectors(self, q):
+        """{coordinate: {coordinate: c}} for the coupled coordinates (MomentArmSolver's rule)."""
+        out, slope = {}, {}
+        for _, dep, ind, s, fn in self.couplers:
+            slope[dep] = (ind, s * self.coupler_value(fn, q[self.names.index(ind)], 1))
+            out.setdefault(ind, {ind: 1.0})[dep] = slope[dep][1]
+        for dep, (ind, df) in slope.items():  # c(dep) = c(ind) / (s f')
+            out[dep] = {k: w / df for k, w in out[ind].items()}
+        return out
 
     def _index_maps(self):
         """Coordinate -> Simbody Q and U index, found by writing distinct values into Q and U."""
@@ -387,6 +467,42 @@ class Oracle:
                                 "R_femur_tibia": jt["R_parent_child"],
                                 "d_tibia_origin_in_femur_d_knee_angle_m_per_rad_fd":
                                     [(p[0][i] - p[1][i]) / (2 * KNEE_FD_STEP) for i in range(3)]}
+        # knee_angle_<side> driving a joint not named knee_* (the walker knee; see header)
+        for c in self.coords:
+            side = c.getName()[len("knee_angle_"):] if c.getName().startswith("knee_angle_") else None
+            if not side or "_" in side or f"knee_{side}" in out:
+                continue
+            out[f"knee_{side}"] = self.knee_by_coordinate(q, joints, c)
+        return out
+
+    def knee_by_coordinate(self, q, joints, knee):
+        """The bodies on the femur moved by the knee angle or its coupled coordinates."""
+        k = self.names.index(knee.getName())
+        femur = knee.getJoint().getParentFrame().findBaseFrame()
+        moved = {knee.getName()} | {dep for _, dep, ind, _, _ in self.couplers if ind == knee.getName()}
+        strip = lambda n: n[:-2] if n.endswith(("_r", "_l")) else n  # noqa: E731
+        sel = [j for j in self.joints
+               if j.getParentFrame().findBaseFrame().getName() == femur.getName()
+               and any(j.get_coordinates(i).getName() in moved for i in range(j.numCoordinates()))]
+        s = osim.State(self.state)
+        p = []
+        for h in (KNEE_FD_STEP, -KNEE_FD_STEP):
+            Q = osim.Vector(s.getQ())
+            Q.set(self.qidx[k], q[k] + h)
+            for _, dep, ind, sc, fn in self.couplers:
+                if ind == knee.getName():
+                    Q.set(self.qidx[self.names.index(dep)], sc * self.coupler_value(fn, q[k] + h, 0))
+            s.setQ(Q)
+            self.model.realizePosition(s)
+            p.append([vec3(j.getChildFrame().findBaseFrame().findTransformBetween(s, femur).p()) for j in sel])
+        out = {}
+        for n, j in enumerate(sel):
+            child, parent = strip(j.getChildFrame().findBaseFrame().getName()), strip(femur.getName())
+            jt = joints[j.getName()]
+            out[f"{child}_origin_in_{parent}_m"] = jt["child_origin_in_parent_m"]
+            out[f"R_{parent}_{child}"] = jt["R_parent_child"]
+            out[f"d_{child}_origin_in_{parent}_d_knee_angle_m_per_rad_fd"] = \
+                [(p[0][n][i] - p[1][n][i]) / (2 * KNEE_FD_STEP) for i in range(3)]
         return out
 
     def muscles_geometry(self):
@@ -404,6 +520,49 @@ class Oracle:
                                  "moment_arm_m": ma, "generalized_force_per_unit_tension": gf}
         return out
 
+    def wraps(self):
+        """Frame "wraps": {muscle: {current_path, path_wraps}} for the muscles with PathWraps."""
+        out = {}
+        for pa in self.muscles:
+            gp = pa.getPath() if not hasattr(pa, "getGeometryPath") else pa.getGeometryPath()
+            if gp.getWrapSet().getSize() > 0:
+                out[pa.getName()] = self.path_wraps(gp)
+        return out
+
+    def path_wraps(self, gp):
+        """{current_path, path_wraps} of a path with PathWraps (rajagopal2016_walk layout)."""
+        s = self.state
+        cur = gp.getCurrentPath(s)
+        pts = [cur.get(i) for i in range(cur.getSize())]
+        wps = [osim.PathWrapPoint.safeDownCast(p) for p in pts]
+        names = [p.getName() if w is None else
+                 f"{w.getWrapObject().getName()}#{p.getAbsolutePathString().rsplit('pwpt', 1)[1]}"
+                 for p, w in zip(pts, wps)]
+        where = {p.getAbsolutePathString(): i for i, p in enumerate(pts)}
+        ws = gp.getWrapSet()
+        wraps = []
+        for k in range(ws.getSize()):
+            pw = ws.get(k)
+            base = pw.getAbsolutePathString()
+            w = {"path_wrap": pw.getName(), "wrap_object": pw.get_wrap_object(),
+                 "wrap_body": pw.getWrapObject().getFrame().getName(),
+                 "active": base + "/pwpt1" in where}
+            if w["active"]:
+                i1, i2 = where[base + "/pwpt1"], where[base + "/pwpt2"]
+                if i2 != i1 + 1:
+                    sys.exit(f"{gp.getOwner().getName()}: {pw.getName()}'s points are not adjacent in the current path")
+                mism = 0.0
+                for n, i in ((1, i1), (2, i2)):
+                    loc = wps[i].getLocation(s)
+                    X = wps[i].getParentFrame().getTransformInGround(s)
+                    w[f"tangent_point_{n}_in_wrap_body_m"] = vec3(loc)
+                    mism = max(mism, maxdiff(vec3(wps[i].getLocationInGround(s)), vec3(X.shiftFrameStationToBase(loc))))
+                w["ground_vs_body_location_mismatch_m"] = mism
+                w["arc_length_m"] = wps[i2].getWrapLength(s)
+                w["between"] = [names[i1 - 1], names[i2 + 1]]
+            wraps.append(w)
+        return {"current_path": names, "path_wraps": wraps}
+
     # ----------------------------------------------------------------------- one frame
 
     def frame(self, row, time, q, u, udot):
@@ -419,6 +578,9 @@ class Oracle:
         fr["joints"] = self.joint_transforms()
         fr["knee"] = self.knees(q, fr["joints"])
         fr["muscles"] = self.muscles_geometry()
+        wraps = self.wraps()
+        if wraps:
+            fr["wraps"] = wraps
         fr["_self_check"] = self.self_check(fr, udot)
         return fr
 
@@ -441,21 +603,38 @@ class Oracle:
             lhs = {c: sum(M[i][j] * udot[j] for j in range(n)) - G[c] - V[c] for i, c in enumerate(names)}
             chk["tau vs M udot - G - V (rel)"] = (
                 max(abs(tau[c] - lhs[c]) for c in names) / max(1.0, max(abs(v) for v in tau.values())), 1e-10)
-        d_gf, d_sp = 0.0, 0.0
-        for mu in fr["muscles"].values():
-            d_gf = max(d_gf, max(abs(mu["moment_arm_m"][c] - mu["generalized_force_per_unit_tension"][c]) for c in names))
-            ru = -sum(mu["moment_arm_m"][c] * fr["u"][c] for c in names)
-            d_sp = max(d_sp, abs(ru - mu["lengthening_speed_m_per_s"]))
+        # coupled coordinates: computeMomentArm = coupling vector . gen. force (see header);
+        # coupler-dependent coordinates: no term of their own in -sum r u
+        cvec = self.coupling_vectors([fr["q"][c] for c in names])
+        dependent = {dep for _, dep, _, _, _ in self.couplers}
+        multi = set(multi_wrap_muscles(fr))
+        d_gf, d_sp, d_cv = 0.0, 0.0, 0.0
+        for m, mu in fr["muscles"].items():
+            ma, gf = mu["moment_arm_m"], mu["generalized_force_per_unit_tension"]
+            d_gf = max(d_gf, max((abs(ma[c] - gf[c]) for c in names if c not in cvec), default=0.0))
+            for c, vec in cvec.items():
+                d_cv = max(d_cv, abs(ma[c] - sum(w * gf[k] for k, w in vec.items())))
+            if m not in multi:
+                ru = -sum(ma[c] * fr["u"][c] for c in names if c not in dependent)
+                d_sp = max(d_sp, abs(ru - mu["lengthening_speed_m_per_s"]))
         chk["gen. force per unit tension vs computeMomentArm (abs)"] = (d_gf, 1e-12)
-        chk["lengthening speed vs -sum r u (abs)"] = (d_sp, 1e-12)
+        if cvec:
+            chk["computeMomentArm vs coupling vector . gen. force (abs)"] = (d_cv, 1e-12)
+        chk["lengthening speed vs -sum r u (abs)" + (" (>= 2 active wraps left out)" if self.has_wraps else "")] = (d_sp, 1e-12)
         return chk
+
+
+def multi_wrap_muscles(frame):
+    """Muscles with two or more active PathWraps at an oracle/reference frame ("wraps" field)."""
+    return [m for m, w in frame.get("wraps", {}).items() if sum(p["active"] for p in w["path_wraps"]) > 1]
 
 
 # --------------------------------------------------------------------------- kinematics
 
 
 def frame_inputs(oracle, files, rows, angles):
-    """(row, time, q, u, udot) per row: by column name, rotational columns deg -> rad if asked."""
+    """(row, time, q, u, udot) per row: by column name, rotational columns deg -> rad if asked
+    (not the MotionType Coupled ones: see the header)."""
     conv = math.pi / 180.0 if angles == "deg" else 1.0
     out, notes = [], []
     for k, name in enumerate(oracle.names):
@@ -479,7 +658,7 @@ def frame_inputs(oracle, files, rows, angles):
             for k, name in enumerate(oracle.names):
                 if name in f["cols"]:
                     x = f["cols"][name][r]
-                    v.append(x * conv if oracle.rotational[name] else x)
+                    v.append(x * conv if oracle.converted[name] else x)
                 else:
                     v.append(oracle.coords[k].getDefaultValue() if key == "q" else 0.0)
             vals[key] = v
@@ -525,6 +704,10 @@ class Table:
 
     def __init__(self):
         self.rows = {}
+        self.counts = {}
+
+    def count(self, what, n):
+        self.counts[what] = self.counts.get(what, 0) + n
 
     def add(self, quantity, dev, where):
         if dev is None or (isinstance(dev, float) and math.isnan(dev)):
@@ -546,6 +729,9 @@ class Table:
             scale = {"abs": "", "relM": " (/max|M|)", "relvec": " (rel)"}[kind]
             print(f"  {q + scale:34s} {dev:14.3e} {tol:10.0e}  {'ok' if ok else 'FAIL'}"
                   + (f"  {where}" if verbose or not ok else ""))
+        for what, n in self.counts.items():
+            if n:
+                print(f"  {what}: {n}")
         return fails
 
 
@@ -593,7 +779,33 @@ def compare_frames(tab, ora, other, frame_label):
         tab.add("knee R_femur_tibia", maxdiff(ok["R_femur_tibia"], x and x.get("R_femur_tibia")), f"{t} {k}")
         key = "d_tibia_origin_in_femur_d_knee_angle_m_per_rad_fd"
         tab.add("knee d(origin)/d(angle) (fd)", maxdiff(ok[key], x and x.get(key)), f"{t} {k}")
+        if "patella_origin_in_femur_m" in ok:
+            tab.add("knee patella origin in femur", maxdiff(ok["patella_origin_in_femur_m"], x and x.get("patella_origin_in_femur_m")), f"{t} {k}")
+            tab.add("knee R_femur_patella", maxdiff(ok["R_femur_patella"], x and x.get("R_femur_patella")), f"{t} {k}")
+            key = "d_patella_origin_in_femur_d_knee_angle_m_per_rad_fd"
+            tab.add("knee d(origin)/d(angle) (fd)", maxdiff(ok[key], x and x.get(key)), f"{t} {k} patella")
+    # Wraps: activity of every PathWrap, tangent points and arc lengths of the active ones (also
+    # where two are active); `other` lists them per muscle (gaitdecomp) or per frame (reference).
+    multi = set(multi_wrap_muscles(ora))
+    for mname, ow in ora.get("wraps", {}).items():
+        xw = (other.get("wraps", {}).get(mname, {}).get("path_wraps")
+              or other["muscles"].get(mname, {}).get("path_wraps"))
+        if xw is None or [w["path_wrap"] for w in xw] != [w["path_wrap"] for w in ow["path_wraps"]]:
+            tab.add("wrap activity (PathWraps differing)", math.inf, f"{t} {mname}: PathWraps missing or differ")
+            continue
+        differ = [a["path_wrap"] for a, b in zip(ow["path_wraps"], xw) if a["active"] != b["active"]]
+        tab.add("wrap activity (PathWraps differing)", float(len(differ)),
+                f"{t} {mname} {differ} (oracle {[a['active'] for a in ow['path_wraps']]})")
+        for a, b in zip(ow["path_wraps"], xw):
+            if a["active"] and b["active"]:
+                for n in (1, 2):
+                    key = f"tangent_point_{n}_in_wrap_body_m"
+                    tab.add("wrap tangent point (wrap body)", maxdiff(a[key], b.get(key)), f"{t} {mname} {a['wrap_object']} #{n}")
+                tab.add("wrap arc length", abs(a["arc_length_m"] - b.get("arc_length_m", math.inf)), f"{t} {mname} {a['wrap_object']}")
+    tab.count("muscle-frames with >= 2 active wraps (not compared: length, speed, moment arms)", len(multi))
     for mname, om in ora["muscles"].items():
+        if mname in multi:
+            continue
         x = other["muscles"].get(mname)
         if x is None:
             for q in ("muscle length", "lengthening speed", "moment arm", "gen. force per unit tension"):
@@ -658,6 +870,16 @@ def compare_header(ora_h, other, label):
     return bad
 
 
+def listed_above(frame, threshold):
+    """The frame with its muscles' moment arms and gen. forces only where |value| > threshold."""
+    if threshold is None:
+        return frame
+    muscles = {m: dict(mu, **{key: {c: v for c, v in mu[key].items() if abs(v) > threshold}
+                              for key in ("moment_arm_m", "generalized_force_per_unit_tension")})
+               for m, mu in frame["muscles"].items()}
+    return dict(frame, muscles=muscles)
+
+
 # --------------------------------------------------------------------------- main
 
 
@@ -674,6 +896,8 @@ def main():
     ap.add_argument("--reference")
     ap.add_argument("--gaitdecomp", default=DEFAULT_BIN)
     ap.add_argument("--dump-oracle")
+    ap.add_argument("--dump-listed-above", type=float)
+    ap.add_argument("--dump-compact", action="store_true")
     ap.add_argument("--verbose", action="store_true")
     args = ap.parse_args()
 
@@ -697,7 +921,9 @@ def main():
 
     print(f"model   {args.model}")
     print(f"files   q={args.q}" + (f"\n        u={args.u}" if args.u else "") + (f"\n        udot={args.udot}" if args.udot else ""))
-    print(f"angles  {args.angles} (oracle); rotational: {sum(oracle.rotational[n] for n in oracle.names)} of {len(oracle.names)} coordinates")
+    print(f"angles  {args.angles} (oracle); rotational: {sum(oracle.rotational[n] for n in oracle.names)} of {len(oracle.names)} coordinates"
+          + (f", of which always radians (MotionType Coupled): {[n for n in oracle.names if oracle.rotational[n] and not oracle.converted[n]]}"
+             if any(oracle.rotational[n] and not oracle.converted[n] for n in oracle.names) else ""))
     locked = [c.getName() for c in oracle.coords if c.get_locked()]
     print(f"locked  {locked if locked else 'none'}" + (f"; {'; '.join(notes)}" if notes else ""))
     if len(rows) <= 20:
@@ -710,7 +936,13 @@ def main():
     header = oracle.header()
     if args.dump_oracle:
         with open(args.dump_oracle, "w") as f:
-            json.dump(dict(header, frames=frames), f, indent=1)
+            gen = {"generator": {"software": "OpenSim Python API", "version": osim.GetVersionAndDate(),
+                                 "script": "tools/oracle/compare_primitives.py",
+                                 "inputs": {"model": args.model, "q": args.q, "u": args.u, "udot": args.udot,
+                                            "rows": rows, "angles": args.angles,
+                                            "listed_above": args.dump_listed_above}}}
+            json.dump(dict(gen, **header, frames=[listed_above(fr, args.dump_listed_above) for fr in frames]), f,
+                      **({"separators": (",", ":")} if args.dump_compact else {"indent": 1}))
 
     failures = 0
     # -- oracle self-checks
