@@ -240,13 +240,13 @@ components:
       type: object
       additionalProperties: false
       required: [time_s, angle_unit, coordinates]
-      description: 'Generalized coordinates, speeds and accelerations on one time grid, by the model''s coordinate names (every unlocked coordinate). Speeds and accelerations both, or neither: then (inverse-kinematics output) q is low-pass filtered as `filter` says (default: zero-lag Butterworth at 6 Hz) and u, u̇ are the exact derivatives of a quintic spline through it, as the CLI does without --speeds/--accelerations; this needs at least 6 uniformly sampled frames.'
+      description: 'Generalized coordinates, speeds and accelerations on one time grid, by the model''s coordinate names (every unlocked coordinate; a CoordinateCouplerConstraint''s dependent coordinate, e.g. the Rajagopal patella''s knee_angle_r_beta, may be left out: it is computed from its coupler). Speeds and accelerations both, or neither: then (inverse-kinematics output) q is low-pass filtered as `filter` says (default: zero-lag Butterworth at 6 Hz) and u, u̇ are the exact derivatives of a quintic spline through it, as the CLI does without --speeds/--accelerations; this needs at least 6 uniformly sampled frames.'
       properties:
         time_s: {type: array, items: {type: number}, description: 'Frame times (s), strictly increasing; at most --max-frames.'}
         angle_unit:
           type: string
           enum: [deg, rad]
-          description: Unit of rotational coordinates (deg or rad), their speeds (deg/s, rad/s) and accelerations (deg/s², rad/s²). Checked against the data; translational coordinates are always m, m/s, m/s².
+          description: 'Unit of rotational coordinates (MotionType Rotational: deg or rad), their speeds (deg/s, rad/s) and accelerations (deg/s², rad/s²). Checked against the data; translational coordinates are always m, m/s, m/s², and coordinates of MotionType Coupled (e.g. knee_angle_r_beta) always rad, rad/s, rad/s², as OpenSim writes them.'
         coordinates: {$ref: '#/components/schemas/SeriesMap', description: 'q per coordinate: angle_unit (rotational) or m (translational).'}
         speeds: {$ref: '#/components/schemas/SeriesMap', description: 'u = dq/dt per coordinate: angle_unit/s or m/s (with accelerations, or neither).'}
         accelerations: {$ref: '#/components/schemas/SeriesMap', description: 'du/dt per coordinate: angle_unit/s² or m/s² (with speeds, or neither).'}
@@ -366,7 +366,7 @@ components:
       description: The `options` part (JSON) of a multipart induced position analysis; the same fields as the JSON request, plus model_id and angle_unit.
       properties:
         model_id: {type: string, description: A registered model id (instead of the model part).}
-        angle_unit: {type: string, enum: [deg, rad], description: 'Unit of the files'' rotational columns, overriding their inDegrees header (checked against the data).'}
+        angle_unit: {type: string, enum: [deg, rad], description: 'Unit of the files'' rotational columns (MotionType Rotational; Coupled columns are always rad), overriding their inDegrees header (checked against the data).'}
         contact: {$ref: '#/components/schemas/Contact'}
         filter: {$ref: '#/components/schemas/Filter'}
         interval: {$ref: '#/components/schemas/PositionsInterval'}
@@ -384,7 +384,7 @@ components:
       description: The `options` part (JSON) of a multipart induced acceleration analysis; the same fields as the JSON request, plus model_id and angle_unit.
       properties:
         model_id: {type: string, description: A registered model id (instead of the model part).}
-        angle_unit: {type: string, enum: [deg, rad], description: 'Unit of the files'' rotational columns, overriding their inDegrees header (checked against the data).'}
+        angle_unit: {type: string, enum: [deg, rad], description: 'Unit of the files'' rotational columns (MotionType Rotational; Coupled columns are always rad), overriding their inDegrees header (checked against the data).'}
         contact: {$ref: '#/components/schemas/Contact'}
         filter: {$ref: '#/components/schemas/Filter'}
         interval: {$ref: '#/components/schemas/IaaInterval'}

@@ -878,3 +878,122 @@ fn shared_gait2354_ik_motion_is_filtered_as_the_cli_filters() {
     assert_eq!(p["type"], "urn:gaitdecomp:problem:bad-filter");
     assert!(p["detail"].as_str().unwrap().contains("24.06 Hz"), "{p}");
 }
+
+/// The Rajagopal model (path wrapping, patella couplers, locks) through the service: its files as
+/// multipart with the model inline, and the same model registered by `--models-dir`, both equal
+/// to the CLI; the right swing found from the data (toe-off to the *maximum* of knee_angle_r).
+#[test]
+fn shared_rajagopal_trial_inline_and_registered_equal_the_cli() {
+    let Some(shared) = common::shared_dir() else {
+        return;
+    };
+    let t = shared.join("opensim/trials/rajagopal2016_walk");
+    let files = TrialFiles {
+        dir: t.clone(),
+        model: shared.join("opensim/models/Rajagopal2016.osim"),
+        q: t.join("rajagopal2016_walk_Kinematics_q.sto"),
+        u: t.join("rajagopal2016_walk_Kinematics_u.sto"),
+        udot: t.join("rajagopal2016_walk_Kinematics_dudt.sto"),
+        forces: Some(t.join("rajagopal2016_walk_Actuation_force.sto")),
+        grf_xml: t.join("grf_walk.xml"),
+        grf_mot: t.join("grf_walk.mot"),
+    };
+    let cli = cli_analyze(
+        &files,
+        &["--side", "r", "--events", "toe-off,peak-knee-flexion"],
+    );
+    assert!((cli["events"]["t1_s"].as_f64().unwrap() - 1.11).abs() < 1e-9);
+    let options = json!({"side": "r", "interval": {"start_event": "toe-off", "end_event": "peak-knee-flexion"}});
+    let dir = scratch("rajagopal-models");
+    std::fs::copy(&files.model, dir.join("rajagopal2016.osim")).unwrap();
+    let server = start(|c| c.models_dir = Some(dir.clone()));
+    let url = format!("{}/v1/induced-positions", server.url());
+    let (_, inline) = post_ok(
+        client()
+            .post(&url)
+            .multipart(trial_form(&options, &files, None, true, true, true)),
+    );
+    assert_eq!(
+        numbers(&inline),
+        numbers(&cli),
+        "inline Rajagopal differs from the CLI"
+    );
+    let mut registered = options.clone();
+    registered["model_id"] = json!("rajagopal2016");
+    let (_, by_id) = post_ok(client().post(&url).multipart(trial_form(
+        &registered,
+        &files,
+        None,
+        false,
+        true,
+        true,
+    )));
+    assert_eq!(
+        numbers(&by_id),
+        numbers(&cli),
+        "registered Rajagopal differs from the CLI"
+    );
+    assert_eq!(by_id["computed_by"]["model_id"], "rajagopal2016");
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+/// A lab's multipart upload of several MB (gait2392's files, 5.5 MB) is read, not refused: the
+/// service's body limit (64 MiB) is the only one.
+#[test]
+fn multipart_uploads_of_several_megabytes_are_read() {
+    let Some(shared) = common::shared_dir() else {
+        return;
+    };
+    let t = shared.join("opensim/trials/gait2392_walk1");
+    let files = TrialFiles {
+        dir: t.clone(),
+        model: shared.join("opensim/models/gait2392_subject01.osim"),
+        q: t.join("subject01_walk1_Kinematics_q.sto"),
+        u: t.join("subject01_walk1_Kinematics_u.sto"),
+        udot: t.join("subject01_walk1_Kinematics_dudt.sto"),
+        forces: Some(t.join("subject01_walk1_Actuation_force.sto")),
+        grf_xml: t.join("subject01_walk1_grf.xml"),
+        grf_mot: t.join("subject01_walk1_grf.mot"),
+    };
+    let act = t.join("gait2392_CMC_Actuators.xml");
+    let size: u64 = [
+        &files.model,
+        &files.q,
+        &files.u,
+        &files.udot,
+        &files.grf_mot,
+        &act,
+    ]
+    .iter()
+    .map(|p| std::fs::metadata(p).unwrap().len())
+    .sum::<u64>()
+        + std::fs::metadata(files.forces.as_ref().unwrap())
+            .unwrap()
+            .len();
+    assert!(size > 4 * 1024 * 1024, "{size} bytes");
+    let server = start(|_| {});
+    let url = format!("{}/v1/induced-positions", server.url());
+    let options = json!({"side": "l", "interval": {"from_s": 0.83, "to_s": 0.95}});
+    let (_, doc) = post_ok(client().post(&url).multipart(trial_form(
+        &options,
+        &files,
+        Some(&act),
+        true,
+        true,
+        true,
+    )));
+    let cli = cli_analyze(
+        &files,
+        &[
+            "--actuators",
+            p(&act),
+            "--side",
+            "l",
+            "--from",
+            "0.83",
+            "--to",
+            "0.95",
+        ],
+    );
+    assert_eq!(numbers(&doc), numbers(&cli));
+}

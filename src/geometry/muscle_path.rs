@@ -17,7 +17,7 @@ use nalgebra::Vector3;
 
 use crate::dynamics::data::{common_root, Data};
 use crate::dynamics::spatial::{force_at_point, point_velocity};
-use crate::geometry::wrap::{wrap_segment_with, SegmentWrap, WrapAction};
+use crate::geometry::wrap::{wrap_segment_for_path, SegmentWrap, WrapAction};
 use crate::model::path::{GeometryPath, PathPointKind};
 use crate::model::Model;
 
@@ -363,7 +363,7 @@ fn apply_wraps(
                     continue;
                 }
                 let (p1, p2) = (to_wrap(&a.position), to_wrap(&b.position));
-                let result = wrap_segment_with(object, pw.method, &p1, &p2, single_wrap);
+                let result = wrap_segment_for_path(object, pw.method, &p1, &p2, single_wrap);
                 results[i] = result.action;
                 match result.action {
                     WrapAction::MandatoryWrap => {

@@ -6,9 +6,7 @@
 
 use std::collections::BTreeMap;
 
-use axum::body::Body;
-use axum::extract::{FromRequest, Multipart};
-use axum::http::{HeaderMap, Request};
+use axum::http::HeaderMap;
 use serde::Deserialize;
 
 use crate::commands::iaa::IaaArgs;
@@ -87,24 +85,30 @@ fn bad(detail: impl Into<String>, part: Option<&str>) -> ApiError {
     }
 }
 
-/// Reads the parts of a multipart body (already limited in size).
+/// Reads the parts of a multipart body (already limited in size by the caller, whose limit is
+/// the only one: multer with no constraints of its own, so a body within the service's limit is
+/// never refused for its size).
 pub async fn read_parts(headers: &HeaderMap, body: axum::body::Bytes) -> Result<Parts, ApiError> {
-    let mut req = Request::new(Body::from(body));
-    *req.headers_mut() = headers.clone();
-    let mut mp = Multipart::from_request(req, &())
-        .await
-        .map_err(|e| bad(e.body_text(), None))?;
+    let content_type = headers
+        .get(axum::http::header::CONTENT_TYPE)
+        .and_then(|v| v.to_str().ok())
+        .unwrap_or("");
+    let boundary = multer::parse_boundary(content_type).map_err(|e| {
+        bad(
+            format!("multipart/form-data without a usable boundary: {e}"),
+            None,
+        )
+    })?;
+    let stream = futures_util::stream::once(async move {
+        Ok::<axum::body::Bytes, std::convert::Infallible>(body)
+    });
+    let mut mp = multer::Multipart::new(stream, boundary);
     let mut parts = BTreeMap::new();
     loop {
         let field = match mp.next_field().await {
             Ok(Some(f)) => f,
             Ok(None) => break,
-            Err(e) => {
-                return Err(bad(
-                    format!("malformed multipart body: {}", e.body_text()),
-                    None,
-                ))
-            }
+            Err(e) => return Err(bad(format!("malformed multipart body: {e}"), None)),
         };
         let name = field.name().unwrap_or_default().to_string();
         if !PARTS.contains(&name.as_str()) {
@@ -116,12 +120,10 @@ pub async fn read_parts(headers: &HeaderMap, body: axum::body::Bytes) -> Result<
         if parts.contains_key(&name) {
             return Err(bad(format!("part '{name}' is given twice"), Some(&name)));
         }
-        let data = field.bytes().await.map_err(|e| {
-            bad(
-                format!("cannot read part '{name}': {}", e.body_text()),
-                Some(&name),
-            )
-        })?;
+        let data = field
+            .bytes()
+            .await
+            .map_err(|e| bad(format!("cannot read part '{name}': {e}"), Some(&name)))?;
         let text = String::from_utf8(data.to_vec())
             .map_err(|e| bad(format!("part '{name}' is not UTF-8 text: {e}"), Some(&name)))?;
         parts.insert(name, text);

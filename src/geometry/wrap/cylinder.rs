@@ -53,8 +53,10 @@ use super::{Raw, WrapAction};
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) enum Helix {
     /// Sampled every 2 mm (n = ⌊length / 2 mm⌋ points from r1, r2 excluded); `adjust`: the
-    /// tangent points are adjusted (paths with several PathWraps).
-    Sampled { adjust: bool },
+    /// tangent points are adjusted (paths with several PathWraps). `display`: all the samples
+    /// are kept; otherwise only the first (the samples after the second never change the
+    /// tangent points or the length, and a path needs to know only that there are some).
+    Sampled { adjust: bool, display: bool },
 }
 
 /// Axis and a point of it.
@@ -323,9 +325,12 @@ fn make_spiral_path(
             mat_vec(&r, r1) + scale(t * axial_dist, &DN)
         };
 
-        let Helix::Sampled { adjust } = helix;
+        let Helix::Sampled { adjust, display } = helix;
         let n = c_int(wrap_path_length / 0.002).max(1);
         for i in 0..n {
+            if i >= 2 && !display {
+                break;
+            }
             let t = i as f64 / n as f64;
             let wrap_pt = spiral(r1, t);
             if i == 1 && iterations < MAX_ITERATIONS && adjust {
@@ -338,7 +343,9 @@ fn make_spiral_path(
                     continue 'restart;
                 }
             }
-            points.push(wrap_pt);
+            if display || i == 0 {
+                points.push(wrap_pt);
+            }
         }
         return (wrap_path_length, points);
     }
@@ -381,7 +388,10 @@ mod tests {
             axis,
             &p1,
             &p2,
-            Helix::Sampled { adjust: false },
+            Helix::Sampled {
+                adjust: false,
+                display: true,
+            },
         )
     }
 

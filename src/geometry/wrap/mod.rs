@@ -188,6 +188,31 @@ pub fn wrap_segment_with(
     p2: &Vector3<f64>,
     single_wrap: bool,
 ) -> SegmentWrap {
+    wrap(object, method, p1, p2, single_wrap, true)
+}
+
+/// [`wrap_segment_with`] for computing a path: the same action, tangent points and arc length,
+/// bit for bit, but the cylinder's (and torus's) display samples are not laid out (only the
+/// first, so that `surface_points` is non-empty exactly when OpenSim's is): on a path with
+/// several PathWraps that sampling was most of the cost of a frame.
+pub fn wrap_segment_for_path(
+    object: &WrapObject,
+    method: WrapMethod,
+    p1: &Vector3<f64>,
+    p2: &Vector3<f64>,
+    single_wrap: bool,
+) -> SegmentWrap {
+    wrap(object, method, p1, p2, single_wrap, false)
+}
+
+fn wrap(
+    object: &WrapObject,
+    method: WrapMethod,
+    p1: &Vector3<f64>,
+    p2: &Vector3<f64>,
+    single_wrap: bool,
+    display: bool,
+) -> SegmentWrap {
     if !object.active {
         return SegmentWrap {
             action: WrapAction::NoWrap,
@@ -202,6 +227,7 @@ pub fn wrap_segment_with(
         WrapShape::Cylinder { radius, length } => {
             let helix = cylinder::Helix::Sampled {
                 adjust: !single_wrap,
+                display,
             };
             cylinder::wrap_line(radius, length, sign, axis, p1, p2, helix)
         }
@@ -212,7 +238,7 @@ pub fn wrap_segment_with(
         WrapShape::Torus {
             inner_radius,
             outer_radius,
-        } => torus::wrap_line(inner_radius, outer_radius, sign, axis, p1, p2, single_wrap),
+        } => torus::wrap_line(inner_radius, outer_radius, sign, axis, p1, p2, single_wrap, display)
     };
     SegmentWrap {
         action: raw.code,

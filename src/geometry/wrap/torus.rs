@@ -29,6 +29,7 @@ use super::{Raw, WrapAction};
 
 const CYL_LENGTH: f64 = 10000.0;
 
+#[allow(clippy::too_many_arguments)] // OpenSim's wrapLine arguments, and the two helix choices
 pub(crate) fn wrap_line(
     inner_radius: f64,
     outer_radius: f64,
@@ -37,6 +38,7 @@ pub(crate) fn wrap_line(
     p1: &V3,
     p2: &V3,
     single_wrap: bool,
+    display: bool,
 ) -> Raw {
     let Some(mut closest_pt) = find_closest_point(outer_radius, p1, p2, wrap_sign, wrap_axis)
     else {
@@ -68,6 +70,7 @@ pub(crate) fn wrap_line(
     let cp2 = to_cyl(p2);
     let helix = Helix::Sampled {
         adjust: !single_wrap,
+        display,
     };
     let mut raw = cylinder::wrap_line(inner_radius, CYL_LENGTH, 1, 0, &cp1, &cp2, helix);
     let cyl_code = raw.code;
