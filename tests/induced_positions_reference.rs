@@ -26,6 +26,10 @@ struct Trial {
 }
 
 fn analyze(shared: &Path, t: &Trial) -> Value {
+    analyze_with_summary(shared, t).0
+}
+
+fn analyze_with_summary(shared: &Path, t: &Trial) -> (Value, String) {
     let d = shared.join("opensim/trials").join(t.dir);
     let iaa = IaaArgs {
         model: shared.join("opensim/models").join(t.model),
@@ -53,7 +57,8 @@ fn analyze(shared: &Path, t: &Trial) -> Value {
         threads: 2,
         residual_threshold: 1.0,
     };
-    run(&args).unwrap().document
+    let out = run(&args).unwrap();
+    (out.document, out.summary)
 }
 
 fn f(v: &Value) -> f64 {
@@ -302,4 +307,62 @@ fn rajagopal2016_right_swing_matches_the_reference() {
         stride: 1,
         stale_two_wrap: &["gasmed_l"],
     });
+}
+
+/// The knee summary of the Rajagopal swing names each term's movement by the model's own sign
+/// (knee flexion positive here): the knee flexes from t0 to t1 (+9.7°) and the vasti extend it.
+#[test]
+fn rajagopal2016_knee_summary_says_flexion_and_extension_in_words() {
+    let Some(shared) = common::shared_dir() else {
+        return;
+    };
+    let (doc, summary) = analyze_with_summary(
+        &shared,
+        &Trial {
+            dir: "rajagopal2016_walk",
+            model: "Rajagopal2016.osim",
+            prefix: "rajagopal2016_walk",
+            grf: "grf_walk.xml",
+            actuators: None,
+            side: Side::Right,
+            stride: 1,
+            stale_two_wrap: &["gasmed_l"],
+        },
+    );
+    println!("{summary}");
+    assert!(
+        summary.contains("in this model knee flexion is positive knee_angle_r"),
+        "{summary}"
+    );
+    // Every signed value carries the word of its sign in this model: + flexion, − extension.
+    let mut checked = 0;
+    for line in summary.lines() {
+        let Some(deg) = line.find('°') else { continue };
+        let value: f64 = line[..deg]
+            .rsplit(' ')
+            .next()
+            .unwrap()
+            .parse()
+            .unwrap_or_else(|e| panic!("{e}: {line}"));
+        if line.contains("knee angle at") {
+            continue; // a position, described by its own sign as well
+        }
+        if value.abs() >= 0.005 {
+            let word = if value > 0.0 {
+                "(flexion)"
+            } else {
+                "(extension)"
+            };
+            assert!(line.contains(word), "{line}");
+            checked += 1;
+        }
+    }
+    assert!(checked >= 10, "{summary}");
+    let vasti = doc["grouped_at_t1"]["knee_angle_r"]["swing_vasti"]
+        .as_f64()
+        .unwrap();
+    assert!(vasti < -30.0, "swing vasti {vasti}");
+    assert!(summary
+        .lines()
+        .any(|l| l.contains("vasti (swing)") && l.contains("(extension)")));
 }

@@ -897,7 +897,7 @@ fn summary_text(
         m + get("reserves_plus_residuals").unwrap_or(0.0) + get("model_actuators").unwrap_or(0.0)
     });
     let label = if get("model_actuators").is_some() {
-        "all actuators (muscles, reserves, model's)"
+        "all actuators (muscles + model's)"
     } else {
         "all actuators (muscles + reserves)"
     };
