@@ -11,6 +11,7 @@ use nalgebra::DVector;
 use serde_json::Value;
 
 struct Case {
+    trial: &'static str,
     model: Model,
     states: Vec<(Vec<f64>, Vec<f64>, Vec<f64>)>,
 }
@@ -21,6 +22,7 @@ fn cases() -> Option<Vec<Case>> {
     for (file, trial) in [
         ("gait2354_subject01.osim", "gait2354_walk1"),
         ("gait10dof18musc_subject01.osim", "gait10dof_walk"),
+        ("Rajagopal2016.osim", "rajagopal2016_walk"),
     ] {
         let model = Model::from_osim_file(&shared.join("opensim/models").join(file)).unwrap();
         let r: Value = serde_json::from_str(
@@ -43,7 +45,11 @@ fn cases() -> Option<Vec<Case>> {
                 (get("q"), get("u"), get("udot"))
             })
             .collect();
-        out.push(Case { model, states });
+        out.push(Case {
+            trial,
+            model,
+            states,
+        });
     }
     Some(out)
 }
@@ -175,6 +181,7 @@ fn inverse_dynamics_is_m_udot_minus_gravity_minus_velocity_and_kinetic_energy_ag
 #[test]
 fn gravity_is_minus_potential_gradient_and_velocity_force_is_lagrangian() {
     let Some(cases) = cases() else { return };
+    let mut worst_walker_knee: f64 = 0.0;
     for c in cases {
         let m = &c.model;
         let n = m.n_coordinates();
@@ -221,6 +228,15 @@ fn gravity_is_minus_potential_gradient_and_velocity_force_is_lagrangian() {
                 "gravity vs −∂V/∂q: {}",
                 rel(&g_fd, &g)
             );
+            if c.trial == "rajagopal2016_walk" {
+                // Simbody's FunctionBased bias term of the walker knee is not the derivative of
+                // its velocity kinematics (../shared/reference/README.md, "Velocity forces of the
+                // walker knee"): OpenSim's velocity force differs from the Lagrangian of its own
+                // M(q) by up to 0.82 N; ours reproduces OpenSim's (evaluate_reference), so it
+                // differs by as much, and not more.
+                worst_walker_knee = worst_walker_knee.max((&v_lagrange - &v).amax());
+                continue;
+            }
             assert!(
                 rel(&v_lagrange, &v) < 1e-7,
                 "velocity force vs Lagrangian: {}",
@@ -228,6 +244,13 @@ fn gravity_is_minus_potential_gradient_and_velocity_force_is_lagrangian() {
             );
         }
     }
+    println!(
+        "walker knee: velocity force − Lagrangian up to {worst_walker_knee:.3} N (OpenSim: 0.82 N)"
+    );
+    assert!(
+        worst_walker_knee > 0.5 && worst_walker_knee < 1.0,
+        "{worst_walker_knee}"
+    );
 }
 
 #[test]
@@ -248,6 +271,11 @@ fn moment_arms_are_minus_length_gradient_and_speed_is_minus_r_dot_u() {
                 let geo = path_geometry(m, &d, path, q, Some(u), &mut s, Some(&mut gf));
                 let r_dot_u: f64 = gf.iter().zip(u).map(|(a, b)| a * b).sum();
                 assert!((geo.lengthening_speed + r_dot_u).abs() < 1e-12);
+                // An active wrap: OpenSim's WrapCylinder is not length-stationary (checked in
+                // rajagopal2016_moment_arms_differ_from_the_length_gradient_as_opensims_do).
+                if s.wraps().iter().any(|w| w.active) {
+                    continue;
+                }
                 for k in 0..n {
                     let mut qp = q.clone();
                     let mut qm = q.clone();
@@ -264,4 +292,82 @@ fn moment_arms_are_minus_length_gradient_and_speed_is_minus_r_dot_u() {
         }
         assert!(worst < 1e-9, "moment arm vs −∂l/∂q: {worst} m");
     }
+}
+
+/// On the Rajagopal model, moment arm (OpenSim's definition: the coupling vector · the
+/// generalized force of a unit tension) against −dl/dq along the same direction (the knee
+/// moving its patella), by central differences of 1e-5 as the reference's own check
+/// (../shared/reference/README.md, "Path wrapping"): paths with no active wrap agree to 1e-9 m;
+/// paths with one active wrap differ, because OpenSim's tangent-point construction is not
+/// length-stationary, by up to 7.6e-4 m at glmax1_r, hip_rotation_r, 1.34 s (2.10e-3 vs
+/// 2.86e-3 m). Our lengths and moment arms equal OpenSim's there (evaluate_reference), and this
+/// shows the same difference at the same place. The analyses use the generalized force (the
+/// force OpenSim applies, hence its IAA), not −dl/dq; the moment arm is reported as OpenSim does.
+#[test]
+fn rajagopal2016_moment_arms_differ_from_the_length_gradient_as_opensims_do() {
+    use gaitdecomp::geometry::CouplingVectors;
+    let Some(cases) = cases() else { return };
+    let c = cases
+        .into_iter()
+        .find(|c| c.trial == "rajagopal2016_walk")
+        .unwrap();
+    let m = &c.model;
+    let n = m.n_coordinates();
+    let mut d = Data::new(m);
+    let mut s = PathScratch::new();
+    let (mut g, mut r) = (vec![0.0; n], vec![0.0; n]);
+    let h = 1e-5;
+    let (mut worst_none, mut worst_one) = (0.0f64, (0.0f64, String::new(), 0.0, 0.0));
+    for (q, _, _) in &c.states {
+        let coupling = CouplingVectors::new(m, q);
+        for (_, fe, path) in m.paths() {
+            dynamics::update_positions(m, &mut d, q);
+            path_geometry(m, &d, path, q, None, &mut s, Some(&mut g));
+            let active = s.wraps().iter().filter(|w| w.active).count();
+            if active > 1 {
+                continue; // two active wraps: rajagopal2016_two_wrap_paths
+            }
+            let wraps_here: Vec<bool> = s.wraps().iter().map(|w| w.active).collect();
+            coupling.moment_arms(&g, &mut r);
+            for k in 0..n {
+                if m.coupler_of(k).is_some() || r[k].abs() < 1e-9 && g[k] == 0.0 {
+                    continue;
+                }
+                let dir: Vec<(usize, f64)> = coupling.of(k).map_or(vec![(k, 1.0)], <[_]>::to_vec);
+                let at = |sign: f64, d: &mut Data, s: &mut PathScratch| {
+                    let mut x = q.clone();
+                    for &(j, w) in &dir {
+                        x[j] += sign * h * w;
+                    }
+                    dynamics::update_positions(m, d, &x);
+                    let l = path_geometry(m, d, path, &x, None, s, None).length;
+                    (l, s.wraps().iter().map(|w| w.active).collect::<Vec<_>>())
+                };
+                let (lp, ap) = at(1.0, &mut d, &mut s);
+                let (lm, am) = at(-1.0, &mut d, &mut s);
+                if ap != wraps_here || am != wraps_here {
+                    continue; // a wrap switches within the step
+                }
+                let fd = -(lp - lm) / (2.0 * h);
+                let dev = (fd - r[k]).abs();
+                if active == 0 {
+                    worst_none = worst_none.max(dev);
+                } else if dev > worst_one.0 {
+                    worst_one = (
+                        dev,
+                        format!("{} about {}", fe.name, m.coordinates[k].name),
+                        r[k],
+                        fd,
+                    );
+                }
+            }
+        }
+    }
+    println!(
+        "moment arm vs −dl/dq: no active wrap {worst_none:.1e} m; one active wrap {:.2e} m ({}: {:.3e} vs {:.3e})",
+        worst_one.0, worst_one.1, worst_one.2, worst_one.3
+    );
+    assert!(worst_none < 1e-9, "{worst_none}");
+    assert!((worst_one.0 - 7.6e-4).abs() < 0.05e-4, "{worst_one:?}");
+    assert_eq!(worst_one.1, "glmax1_r about hip_rotation_r");
 }
