@@ -83,7 +83,7 @@ pub fn actuator_columns(
 /// force, ascending: [`actuator_columns`] writes exact zeros everywhere else. A path or a torque
 /// pair acts on the chains of its bodies except their common root part, where its equal and
 /// opposite forces cancel exactly (see `path_geometry`); a moving path point adds its own
-/// coordinate.
+/// coordinate; a FunctionBasedPath acts on its coordinates only.
 pub fn actuator_coordinates(model: &Model, data: &Data, a: usize) -> Vec<usize> {
     let chains_minus_common = |bodies: &[usize]| -> Vec<usize> {
         let chains: Vec<&Vec<usize>> = bodies.iter().map(|&b| &data.body_coordinates[b]).collect();
@@ -105,6 +105,9 @@ pub fn actuator_coordinates(model: &Model, data: &Data, a: usize) -> Vec<usize> 
                 if let PathPointKind::Moving { coordinates, .. } = &p.kind {
                     k.extend(coordinates.iter().flatten());
                 }
+            }
+            if let Some(fb) = &path.function_based {
+                k.extend(&fb.coordinates);
             }
             k
         }

@@ -1,5 +1,6 @@
 //! Length, lengthening speed and generalized force per unit tension of a GeometryPath,
-//! computed as OpenSim's GeometryPath does (no wrapping).
+//! computed as OpenSim's GeometryPath does (no wrapping); of a FunctionBasedPath, from its
+//! functions (`model::path::FunctionBasedPath`).
 //!
 //! * Active points: fixed points, conditional points whose coordinate lies inside their range
 //!   (±1e-5, as OpenSim), moving points (location = functions of the coordinate, evaluated at the
@@ -18,7 +19,7 @@ use nalgebra::Vector3;
 use crate::dynamics::data::{common_root, Data};
 use crate::dynamics::spatial::{force_at_point, point_velocity};
 use crate::geometry::wrap::{wrap_segment_for_path, SegmentWrap, WrapAction};
-use crate::model::path::{GeometryPath, PathPointKind};
+use crate::model::path::{FunctionBasedPath, GeometryPath, PathPointKind};
 use crate::model::Model;
 
 /// Tolerance OpenSim adds to a ConditionalPathPoint's range.
@@ -110,6 +111,9 @@ pub fn path_geometry(
     scratch: &mut PathScratch,
     gen_force: Option<&mut [f64]>,
 ) -> PathGeometry {
+    if let Some(fb) = &path.function_based {
+        return function_based_geometry(fb, q, u, scratch, gen_force);
+    }
     scratch.points.clear();
     for (index, p) in path.points.iter().enumerate() {
         let source = PointOrigin::PathPoint(index);
@@ -226,6 +230,31 @@ pub fn path_geometry(
         length,
         lengthening_speed: speed,
         opensim_length,
+    }
+}
+
+/// A FunctionBasedPath: its functions of the coordinates, no points (OpenSim's
+/// `FunctionBasedPath`: length, lengthening speed, and the moment arms as the only,
+/// generalized, forces of a unit tension).
+fn function_based_geometry(
+    fb: &FunctionBasedPath,
+    q: &[f64],
+    u: Option<&[f64]>,
+    scratch: &mut PathScratch,
+    gen_force: Option<&mut [f64]>,
+) -> PathGeometry {
+    scratch.points.clear();
+    scratch.wraps.clear();
+    let length = fb.length(q);
+    let lengthening_speed = u.map_or(0.0, |u| fb.lengthening_speed(q, u));
+    if let Some(g) = gen_force {
+        g.fill(0.0);
+        fb.add_unit_force(q, g);
+    }
+    PathGeometry {
+        length,
+        lengthening_speed,
+        opensim_length: length,
     }
 }
 

@@ -13,7 +13,8 @@ use crate::model::constraint::CoordinateCoupler;
 use crate::model::error::{ModelError, ModelErrorKind};
 use crate::model::force::{Force, MuscleParameters};
 use crate::model::function::Function;
-use crate::model::path::{GeometryPath, PathPoint, PathPointKind};
+use crate::model::multivariate::PathFunction;
+use crate::model::path::{FunctionBasedPath, GeometryPath, PathPoint, PathPointKind};
 use crate::model::types::{
     Body, Coordinate, ForceElement, Joint, Mobilizer, MobilizerAxis, Model, MotionType, Transform,
 };
@@ -998,13 +999,41 @@ impl Loader {
     }
 
     fn geometry_path(&self, f: Node, owner: &str) -> Result<GeometryPath, ModelError> {
-        let gp = xml::child(f, "GeometryPath").ok_or_else(|| {
-            ModelError::at(
-                Unsupported,
-                f,
-                "no <GeometryPath> (other path types, e.g. FunctionBasedPath, are not supported)",
-            )
-        })?;
+        const NO_PATH: &str =
+            "no <GeometryPath> or <FunctionBasedPath> (other path types are not supported)";
+        const TWO_PATHS: &str =
+            "the force has both a <GeometryPath> and a <FunctionBasedPath> (one path only)";
+        let gp = match (
+            xml::child(f, "GeometryPath"),
+            xml::child(f, "FunctionBasedPath"),
+        ) {
+            (Some(gp), None) => gp,
+            (None, Some(fbp)) => {
+                return Ok(GeometryPath {
+                    points: Vec::new(),
+                    wraps: Vec::new(),
+                    function_based: Some(self.function_based_path(fbp)?),
+                })
+            }
+            (Some(_), Some(fbp)) => {
+                return Err(ModelError::at(Invalid, fbp, TWO_PATHS));
+            }
+            (None, None) => {
+                let other = xml::elements(f).find(|c| {
+                    let t = c.tag_name().name();
+                    t.ends_with("Path") && t.starts_with(|ch: char| ch.is_ascii_uppercase())
+                });
+                return Err(match other {
+                    Some(o) => ModelError::at(
+                        Unsupported,
+                        o,
+                        format!("path type <{}> is not supported", o.tag_name().name()),
+                    )
+                    .with_hint("supported: GeometryPath, FunctionBasedPath"),
+                    None => ModelError::at(Unsupported, f, NO_PATH),
+                });
+            }
+        };
         let mut wraps = Vec::new();
         if let Some(set) = xml::child(gp, "PathWrapSet") {
             for w in set_objects(set) {
@@ -1120,7 +1149,91 @@ impl Loader {
                 }
             }
         }
-        Ok(GeometryPath { points, wraps })
+        Ok(GeometryPath {
+            points,
+            wraps,
+            function_based: None,
+        })
+    }
+
+    /// A `<FunctionBasedPath>` (OpenSim ≥ 4.5), with OpenSim's checks
+    /// (`FunctionBasedPath::extendFinalizeFromProperties` / `extendConnectToModel`).
+    fn function_based_path(&self, p: Node) -> Result<FunctionBasedPath, ModelError> {
+        let cp = xml::child(p, "coordinate_paths");
+        let paths: Vec<&str> = cp
+            .map(|c| xml::text(c).split_whitespace().collect())
+            .unwrap_or_default();
+        let Some(cp) = cp.filter(|_| !paths.is_empty()) else {
+            return Err(ModelError::at(
+                Invalid,
+                p,
+                "no <coordinate_paths>: the path must depend on at least one coordinate",
+            ));
+        };
+        let mut coordinates = Vec::with_capacity(paths.len());
+        for (i, path) in paths.iter().enumerate() {
+            let k = self.coordinate_by_path(cp, path)?;
+            if let Some(j) = coordinates.iter().position(|&c| c == k) {
+                return Err(ModelError::at(
+                    Invalid,
+                    cp,
+                    format!("coordinate '{path}' is listed more than once (entries {j} and {i})"),
+                ));
+            }
+            coordinates.push(k);
+        }
+        let n = coordinates.len();
+        if let Some(c) = xml::child(p, "components") {
+            if let Some(first) = xml::elements(c).next() {
+                return Err(ModelError::at(
+                    Unsupported,
+                    first,
+                    "components inside a FunctionBasedPath are not supported",
+                ));
+            }
+        }
+        let length = match xml::child(p, "length_function") {
+            Some(h) => path_function_in(h, n, "coordinates")?,
+            None => None,
+        }
+        .ok_or_else(|| {
+            ModelError::at(
+                Invalid,
+                p,
+                "no <length_function> (a FunctionBasedPath requires one)",
+            )
+        })?;
+        let moment_arms = match xml::child(p, "moment_arm_functions") {
+            Some(h) if xml::elements(h).next().is_some() => {
+                let count = xml::elements(h).count();
+                if count != n {
+                    return Err(ModelError::at(
+                        Invalid,
+                        h,
+                        format!(
+                            "{count} moment arm functions for {n} coordinates (one per \
+                             coordinate_paths entry, in that order)"
+                        ),
+                    ));
+                }
+                let mut functions = Vec::with_capacity(n);
+                for e in xml::elements(h) {
+                    functions.push(path_function(e, n, "coordinates")?);
+                }
+                Some(functions)
+            }
+            _ => None,
+        };
+        let lengthening_speed = match xml::child(p, "lengthening_speed_function") {
+            Some(h) => path_function_in(h, 2 * n, "coordinate values and speeds")?,
+            None => None,
+        };
+        Ok(FunctionBasedPath {
+            coordinates,
+            length,
+            moment_arms,
+            lengthening_speed,
+        })
     }
 
     /// A `<PathWrap>`: its wrap object (by name, on any body), method and point range.
@@ -1170,6 +1283,58 @@ impl Loader {
             range,
         })
     }
+}
+
+/// The one function inside a FunctionBasedPath property (`<length_function>`,
+/// `<lengthening_speed_function>`): None when empty; it must take `arguments` arguments.
+fn path_function_in(
+    holder: Node,
+    arguments: usize,
+    what: &str,
+) -> Result<Option<PathFunction>, ModelError> {
+    let mut elements = xml::elements(holder);
+    let Some(first) = elements.next() else {
+        return Ok(None);
+    };
+    if let Some(second) = elements.next() {
+        return Err(ModelError::at(
+            Invalid,
+            holder,
+            format!(
+                "expected one function, found <{}> and <{}>",
+                first.tag_name().name(),
+                second.tag_name().name()
+            ),
+        ));
+    }
+    path_function(first, arguments, what).map(Some)
+}
+
+/// A function element of a FunctionBasedPath that must take `arguments` arguments (`what`
+/// they are, for the message).
+fn path_function(e: Node, arguments: usize, what: &str) -> Result<PathFunction, ModelError> {
+    let f = PathFunction::from_xml(e)?;
+    let size = f.argument_size();
+    if size != arguments {
+        let mut err = ModelError::at(
+            Invalid,
+            e,
+            format!(
+                "{} takes {size} arguments, expected {arguments} (the path's {what})",
+                f.type_name()
+            ),
+        );
+        if size == 0 {
+            err = err.with_hint(
+                "OpenSim's Constant takes no arguments; a constant of the coordinates is a \
+                 MultivariatePolynomialFunction of order 0",
+            );
+        } else {
+            err = err.with_hint("arguments follow the order of <coordinate_paths>");
+        }
+        return Err(err);
+    }
+    Ok(f)
 }
 
 fn vec3_prop(n: Option<Node>, dflt: Vector3<f64>) -> Result<Vector3<f64>, ModelError> {

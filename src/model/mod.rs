@@ -5,6 +5,7 @@ pub mod error;
 pub mod force;
 pub mod function;
 pub mod load;
+pub mod multivariate;
 pub mod path;
 pub mod types;
 pub mod wrap;
