@@ -353,3 +353,49 @@ fn newtons_law_holds_for_every_contributor_on_gait2354() {
         }
     }
 }
+
+/// Newton's second law for the whole body on the Rajagopal model, per contributor: the couplers'
+/// and locks' reactions are internal (between femur, patella and tibia; within a joint), so the
+/// feet's reactions alone balance M·a_com minus gravity (total and gravity contributors) or
+/// nothing else (every muscle and CoordinateActuator: internal forces).
+#[test]
+fn newtons_law_holds_for_every_contributor_on_rajagopal2016() {
+    use gaitdecomp::commands::iaa::{read_problem, run_problem, IaaArgs};
+    let Some(shared) = common::shared_dir() else {
+        return;
+    };
+    let d = shared.join("opensim/trials/rajagopal2016_walk");
+    let a = IaaArgs {
+        model: shared.join("opensim/models/Rajagopal2016.osim"),
+        kinematics: d.join("rajagopal2016_walk_Kinematics_q.sto"),
+        speeds: Some(d.join("rajagopal2016_walk_Kinematics_u.sto")),
+        accelerations: Some(d.join("rajagopal2016_walk_Kinematics_dudt.sto")),
+        forces: Some(d.join("rajagopal2016_walk_Actuation_force.sto")),
+        external_loads: d.join("grf_walk.xml"),
+        times: vec![0.99, 1.02, 1.08, 1.16],
+        ..IaaArgs::default()
+    };
+    let problem = read_problem(&a).unwrap();
+    let out = run_problem(&problem).unwrap();
+    let mass = problem.model.total_mass();
+    let g = problem.model.gravity;
+    let mut worst: f64 = 0.0;
+    for f in &out.frames {
+        for (c, name) in out.contributors.iter().enumerate() {
+            let mut ground = Vector3::zeros();
+            for r in (0..f.feet.len()).map(|foot| f.reaction(c, foot)) {
+                ground -= Vector3::new(r[0], r[1], r[2]);
+            }
+            let external = if name == "total" || name == "gravity" {
+                g * mass
+            } else {
+                Vector3::zeros()
+            };
+            let newton = f.com_acc[c] * mass - external;
+            let dev = (ground - newton).norm() / (1.0 + newton.norm());
+            assert!(dev < 1e-8, "{name}: {ground:?} vs {newton:?}");
+            worst = worst.max(dev);
+        }
+    }
+    println!("Rajagopal2016: Newton per contributor to {worst:.1e} relative");
+}
