@@ -12,7 +12,14 @@ info:
     output) are accepted: their speeds and accelerations are derived as the CLI derives them, after the
     low-pass filter of the request's `filter`. Every error is an RFC 9457 `application/problem+json`
     document whose `type` is `urn:gaitdecomp:problem:<kind>` (kinds listed under `Problem`).
-    When the service is started with `--api-keys-file`, the `/v1` routes need `Authorization: Bearer <key>`.
+    When the service is started with `--api-keys-file`, the `/v1` routes need `Authorization: Bearer <key>`
+    (RFC 6750): without it, 401 `unauthorized` with `WWW-Authenticate: Bearer realm="gaitdecomp"`; with a
+    key that is not one of the file's, 401 `invalid-token` with `WWW-Authenticate: Bearer
+    realm="gaitdecomp", error="invalid_token"`. JSON bodies (and the multipart `options` part) are
+    I-JSON (RFC 7493): an object with a key twice is refused (422 `duplicate-key`, the object's pointer
+    and the key named), not read as its last value. A request with Content-Type, Content-Length,
+    Authorization or X-Request-Id twice is refused (400 `invalid-header`). Input echoed in a problem (an
+    id, a name, a key) is cut to its first 200 characters, "…" and its length.
 servers:
   - url: http://127.0.0.1:8080
 security:
@@ -38,6 +45,16 @@ paths:
               standing_from_coordinates: {$ref: '#/components/examples/standing_positions_from_q'}
           multipart/form-data:
             schema: {$ref: '#/components/schemas/InducedPositionsMultipart'}
+            encoding:
+              options: {contentType: 'application/json, text/plain'}
+              model: {contentType: 'text/*, application/xml, application/octet-stream'}
+              actuators: {contentType: 'text/*, application/xml, application/octet-stream'}
+              kinematics: {contentType: 'text/*, application/xml, application/octet-stream'}
+              speeds: {contentType: 'text/*, application/xml, application/octet-stream'}
+              accelerations: {contentType: 'text/*, application/xml, application/octet-stream'}
+              forces: {contentType: 'text/*, application/xml, application/octet-stream'}
+              external_loads: {contentType: 'text/*, application/xml, application/octet-stream'}
+              grf: {contentType: 'text/*, application/xml, application/octet-stream'}
       responses:
         '200':
           description: The induced positions.
@@ -46,7 +63,6 @@ paths:
               schema: {$ref: '#/components/schemas/InducedPositionsResult'}
         '400': {$ref: '#/components/responses/Problem'}
         '401': {$ref: '#/components/responses/Problem'}
-        '403': {$ref: '#/components/responses/Problem'}
         '404': {$ref: '#/components/responses/Problem'}
         '413': {$ref: '#/components/responses/Problem'}
         '415': {$ref: '#/components/responses/Problem'}
@@ -71,6 +87,16 @@ paths:
               standing: {$ref: '#/components/examples/standing_accelerations'}
           multipart/form-data:
             schema: {$ref: '#/components/schemas/InducedAccelerationsMultipart'}
+            encoding:
+              options: {contentType: 'application/json, text/plain'}
+              model: {contentType: 'text/*, application/xml, application/octet-stream'}
+              actuators: {contentType: 'text/*, application/xml, application/octet-stream'}
+              kinematics: {contentType: 'text/*, application/xml, application/octet-stream'}
+              speeds: {contentType: 'text/*, application/xml, application/octet-stream'}
+              accelerations: {contentType: 'text/*, application/xml, application/octet-stream'}
+              forces: {contentType: 'text/*, application/xml, application/octet-stream'}
+              external_loads: {contentType: 'text/*, application/xml, application/octet-stream'}
+              grf: {contentType: 'text/*, application/xml, application/octet-stream'}
       responses:
         '200':
           description: Per-frame induced accelerations and checks.
@@ -79,7 +105,6 @@ paths:
               schema: {$ref: '#/components/schemas/InducedAccelerationsResult'}
         '400': {$ref: '#/components/responses/Problem'}
         '401': {$ref: '#/components/responses/Problem'}
-        '403': {$ref: '#/components/responses/Problem'}
         '404': {$ref: '#/components/responses/Problem'}
         '413': {$ref: '#/components/responses/Problem'}
         '415': {$ref: '#/components/responses/Problem'}
@@ -109,7 +134,6 @@ paths:
               schema: {$ref: '#/components/schemas/ModelDescription'}
         '400': {$ref: '#/components/responses/Problem'}
         '401': {$ref: '#/components/responses/Problem'}
-        '403': {$ref: '#/components/responses/Problem'}
         '413': {$ref: '#/components/responses/Problem'}
         '415': {$ref: '#/components/responses/Problem'}
         '422': {$ref: '#/components/responses/Problem'}
@@ -129,7 +153,6 @@ paths:
                 properties:
                   models: {type: array, items: {$ref: '#/components/schemas/ModelSummary'}}
         '401': {$ref: '#/components/responses/Problem'}
-        '403': {$ref: '#/components/responses/Problem'}
   /v1/models/{id}:
     get:
       operationId: getModel
@@ -146,7 +169,6 @@ paths:
             application/json:
               schema: {$ref: '#/components/schemas/ModelDescription'}
         '401': {$ref: '#/components/responses/Problem'}
-        '403': {$ref: '#/components/responses/Problem'}
         '404': {$ref: '#/components/responses/Problem'}
   /healthz:
     get:
@@ -231,7 +253,10 @@ components:
     ModelRef:
       type: object
       additionalProperties: false
-      description: A registered model by `id`, or the .osim text inline as `osim` (exactly one); `actuators_xml` adds a CMC/RRA actuator file (reserves, residuals) to either.
+      description: 'A registered model by `id`, or the .osim text inline as `osim`: exactly one of the two (neither, or both: 422 invalid-model-reference at /model); `actuators_xml` adds a CMC/RRA actuator file (reserves, residuals) to either.'
+      oneOf:
+        - {required: [id], not: {required: [osim]}}
+        - {required: [osim], not: {required: [id]}}
       properties:
         id: {type: string, description: 'A model id of GET /v1/models (e.g. gaitdecomp-default-23dof).'}
         osim: {type: string, description: The .osim document (OpenSim 4.x), at most --max-model-bytes.}
@@ -393,34 +418,32 @@ components:
       type: object
       additionalProperties: false
       required: [kinematics, external_loads, grf]
-      description: 'The files a lab has, each part at most once (a missing, repeated or unknown part: 400 invalid-multipart naming the part).'
+      description: 'The files a lab has, each part at most once (a missing, repeated or unknown part: 400 invalid-multipart naming the part). The options part is JSON: Content-Type application/json, text/plain or none. The files are UTF-8 text: Content-Type text/* (e.g. text/plain), application/xml, application/octet-stream or none, with no charset but utf-8 or us-ascii; any other Content-Type is 415 unsupported-media-type naming the part, and a part that is not UTF-8 400 invalid-multipart naming it.'
       properties:
         options: {$ref: '#/components/schemas/MultipartOptions'}
-        model: {type: string, format: binary, description: 'The .osim (or options.model_id).'}
-        actuators: {type: string, format: binary, description: CMC/RRA actuator .xml.}
-        kinematics: {type: string, format: binary, description: 'q .sto/.mot (e.g. CMC Kinematics_q.sto, or the IK .mot alone: then u and u̇ are derived from it, see options.filter).'}
-        speeds: {type: string, format: binary, description: 'u .sto on the same grid (with accelerations, or neither).'}
-        accelerations: {type: string, format: binary, description: 'du/dt .sto on the same grid (with speeds, or neither).'}
-        forces: {type: string, format: binary, description: 'Actuator forces .sto (N, N·m), e.g. Actuation_force.sto.'}
-        external_loads: {type: string, format: binary, description: ExternalLoads .xml (its datafile is the grf part).}
-        grf: {type: string, format: binary, description: The ground reaction data .mot named by the ExternalLoads datafile.}
-      x-part-content-type: {options: application/json}
+        model: {type: string, contentMediaType: text/plain, description: 'UTF-8 text. The .osim (or options.model_id).'}
+        actuators: {type: string, contentMediaType: text/plain, description: UTF-8 text. CMC/RRA actuator .xml.}
+        kinematics: {type: string, contentMediaType: text/plain, description: 'UTF-8 text. q .sto/.mot (e.g. CMC Kinematics_q.sto, or the IK .mot alone: then u and u̇ are derived from it, see options.filter).'}
+        speeds: {type: string, contentMediaType: text/plain, description: 'UTF-8 text. u .sto on the same grid (with accelerations, or neither).'}
+        accelerations: {type: string, contentMediaType: text/plain, description: 'UTF-8 text. du/dt .sto on the same grid (with speeds, or neither).'}
+        forces: {type: string, contentMediaType: text/plain, description: 'UTF-8 text. Actuator forces .sto (N, N·m), e.g. Actuation_force.sto.'}
+        external_loads: {type: string, contentMediaType: text/plain, description: UTF-8 text. ExternalLoads .xml (its datafile is the grf part).}
+        grf: {type: string, contentMediaType: text/plain, description: UTF-8 text. The ground reaction data .mot named by the ExternalLoads datafile.}
     InducedAccelerationsMultipart:
       type: object
       additionalProperties: false
       required: [kinematics, external_loads, grf]
-      description: 'The parts of the induced positions multipart, each at most once (a missing, repeated or unknown part: 400 invalid-multipart naming the part); forces is required unless options.joint_moments.'
+      description: 'The parts of the induced positions multipart, each at most once (a missing, repeated or unknown part: 400 invalid-multipart naming the part); forces is required unless options.joint_moments. Content types as there: the options part JSON (application/json, text/plain or none), the files UTF-8 text (text/*, application/xml, application/octet-stream or none); any other 415 naming the part.'
       properties:
         options: {$ref: '#/components/schemas/InducedAccelerationsMultipartOptions'}
-        model: {type: string, format: binary, description: 'The .osim (or options.model_id).'}
-        actuators: {type: string, format: binary, description: CMC/RRA actuator .xml.}
-        kinematics: {type: string, format: binary, description: 'q .sto/.mot (e.g. CMC Kinematics_q.sto, or the IK .mot alone: then u and u̇ are derived from it, see options.filter).'}
-        speeds: {type: string, format: binary, description: 'u .sto on the same grid (with accelerations, or neither).'}
-        accelerations: {type: string, format: binary, description: 'du/dt .sto on the same grid (with speeds, or neither).'}
-        forces: {type: string, format: binary, description: 'Actuator forces .sto (N, N·m), e.g. Actuation_force.sto; required unless options.joint_moments.'}
-        external_loads: {type: string, format: binary, description: ExternalLoads .xml (its datafile is the grf part).}
-        grf: {type: string, format: binary, description: The ground reaction data .mot named by the ExternalLoads datafile.}
-      x-part-content-type: {options: application/json}
+        model: {type: string, contentMediaType: text/plain, description: 'UTF-8 text. The .osim (or options.model_id).'}
+        actuators: {type: string, contentMediaType: text/plain, description: UTF-8 text. CMC/RRA actuator .xml.}
+        kinematics: {type: string, contentMediaType: text/plain, description: 'UTF-8 text. q .sto/.mot (e.g. CMC Kinematics_q.sto, or the IK .mot alone: then u and u̇ are derived from it, see options.filter).'}
+        speeds: {type: string, contentMediaType: text/plain, description: 'UTF-8 text. u .sto on the same grid (with accelerations, or neither).'}
+        accelerations: {type: string, contentMediaType: text/plain, description: 'UTF-8 text. du/dt .sto on the same grid (with speeds, or neither).'}
+        forces: {type: string, contentMediaType: text/plain, description: 'UTF-8 text. Actuator forces .sto (N, N·m), e.g. Actuation_force.sto; required unless options.joint_moments.'}
+        external_loads: {type: string, contentMediaType: text/plain, description: UTF-8 text. ExternalLoads .xml (its datafile is the grf part).}
+        grf: {type: string, contentMediaType: text/plain, description: UTF-8 text. The ground reaction data .mot named by the ExternalLoads datafile.}
     InducedPositionsResult:
       type: object
       description: The CLI `analyze` document. Rotational results in deg, translational in m (see method.units).
@@ -515,14 +538,16 @@ components:
       type: object
       description: |
         RFC 9457 problem. Kinds (type = urn:gaitdecomp:problem:<kind>): invalid-json (400), invalid-multipart (400),
-        invalid-field (422: wrong type, missing or unknown field), invalid-model-reference, unknown-coordinate,
+        invalid-header (400: Content-Type, Content-Length, Authorization or X-Request-Id given twice),
+        invalid-field (422: wrong type, missing or unknown field), duplicate-key (422: a key twice in one
+        object, pointer to the object), invalid-model-reference, unknown-coordinate,
         unknown-body, missing-input, bad-interval, bad-option, invalid-encoding (422), the library's kinds (422):
         model-xml, model-unsupported, model-invalid, model-missing-reference, storage-file, external-loads-file,
         missing-coordinate, missing-actuator, unknown-actuator, unknown-contact-body, time-out-of-range,
         time-grids-do-not-overlap, event-not-found, invalid-groups, bad-filter, too-few-frames,
         irregular-sampling, ...; unknown-model and not-found (404),
-        method-not-allowed (405), unsupported-media-type (415), body-too-large and limit-exceeded (413),
-        unauthorized (401), forbidden (403), overloaded and shutting-down (503), deadline-exceeded (504),
+        method-not-allowed (405), unsupported-media-type (415, of the body or of a part: part named), body-too-large and limit-exceeded (413),
+        unauthorized (401: no API key), invalid-token (401: a key that is not accepted), overloaded and shutting-down (503), deadline-exceeded (504),
         internal-error (500).
       required: [type, title, status, detail, instance, request_id]
       properties:

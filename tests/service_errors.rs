@@ -18,6 +18,10 @@ enum Body {
     Multipart(Vec<(&'static str, String)>),
     /// Sent over a raw socket (the server may answer 413 before the body is written).
     Oversize(usize),
+    /// A body with these headers (each appended: a header may be given twice).
+    Headers(Vec<(&'static str, &'static str)>, Vec<u8>),
+    /// Multipart parts with their bytes and content type (None: no Content-Type in the part).
+    Typed(Vec<(&'static str, Vec<u8>, Option<&'static str>)>),
 }
 
 struct Case {
@@ -29,6 +33,29 @@ struct Case {
     kind: &'static str,
     /// Expected JSON pointer (prefix) or part, if any.
     at: Option<&'static str>,
+    /// Words the detail must contain (what is wrong, named).
+    detail: &'static [&'static str],
+    /// A hint is expected.
+    hint: bool,
+    /// The whole problem is short (input echoed in it is cut to an excerpt).
+    short: bool,
+    /// Expected `WWW-Authenticate` header, if any.
+    challenge: Option<&'static str>,
+}
+
+impl Case {
+    /// The detail must name these, and a hint must say how to fix it.
+    fn says(mut self, words: &'static [&'static str]) -> Case {
+        self.detail = words;
+        self.hint = true;
+        self
+    }
+
+    /// The problem must be short (at most 2 kB), however long the input it is about.
+    fn short(mut self) -> Case {
+        self.short = true;
+        self
+    }
 }
 
 fn base() -> Value {
@@ -124,6 +151,42 @@ fn q_only_mp(f: impl FnOnce(&mut Vec<(&'static str, String)>)) -> Body {
     Body::Multipart(parts)
 }
 
+/// The base request as JSON text with `from` (its first occurrence) replaced by `to`: a way to
+/// send what `serde_json::Value` cannot hold (a key twice).
+fn dup(from: &str, to: &str) -> Body {
+    dup_of(base(), from, to)
+}
+
+/// The same on the induced accelerations request.
+fn dup_iaa(from: &str, to: &str) -> Body {
+    let mut v = base();
+    v.as_object_mut().unwrap().remove("side");
+    dup_of(v, from, to)
+}
+
+fn dup_of(v: Value, from: &str, to: &str) -> Body {
+    let text = v.to_string();
+    assert!(text.contains(from), "{from}");
+    Body::Raw("application/json", text.replacen(from, to, 1).into_bytes())
+}
+
+/// The multipart files of `files()` as bytes, with these parts' content types.
+fn typed_parts(
+    types: &[(&str, Option<&'static str>)],
+) -> Vec<(&'static str, Vec<u8>, Option<&'static str>)> {
+    files()
+        .into_iter()
+        .map(|(n, t)| {
+            let ct = types.iter().find(|x| x.0 == n).and_then(|x| x.1);
+            (n, t.into_bytes(), ct)
+        })
+        .collect()
+}
+
+fn typed(types: &[(&str, Option<&'static str>)]) -> Body {
+    Body::Typed(typed_parts(types))
+}
+
 fn set_part(p: &mut [(&'static str, String)], name: &str, text: String) {
     for x in p.iter_mut() {
         if x.0 == name {
@@ -141,6 +204,10 @@ fn cases() -> Vec<Case> {
         status,
         kind,
         at,
+        detail: &[],
+        hint: false,
+        short: false,
+        challenge: None,
     };
     let first_coord = "pelvis_tilt";
     vec![
@@ -272,9 +339,32 @@ fn cases() -> Vec<Case> {
         c("multipart: broken .sto", IP, mp(|p| set_part(p, "kinematics", "q\nversion=1\nendheader\ntime\tpelvis_tilt\n0\tabc\n".into())), 422, "storage-file", Some("kinematics")),
         c("multipart: interval outside the data", IP, mp(|p| set_part(p, "options", json!({"model_id": "gaitdecomp-default-23dof", "side": "r", "interval": {"from_s": 3.0, "to_s": 4.0}}).to_string())), 422, "time-out-of-range", Some("options")),
         c("multipart: unknown model id", IP, mp(|p| set_part(p, "options", json!({"model_id": "nope"}).to_string())), 404, "unknown-model", None),
-        Case { name: "unknown route", method: "GET", path: "/v1/nothing", body: Body::Raw("", vec![]), status: 404, kind: "not-found", at: None },
-        Case { name: "wrong method", method: "GET", path: IP, body: Body::Raw("", vec![]), status: 405, kind: "method-not-allowed", at: None },
-        Case { name: "unknown model in path", method: "GET", path: "/v1/models/gait0", body: Body::Raw("", vec![]), status: 404, kind: "unknown-model", at: None },
+        Case { method: "GET", ..c("unknown route", "/v1/nothing", Body::Raw("", vec![]), 404, "not-found", None) },
+        Case { method: "GET", ..c("wrong method", IP, Body::Raw("", vec![]), 405, "method-not-allowed", None) },
+        Case { method: "GET", ..c("unknown model in path", "/v1/models/gait0", Body::Raw("", vec![]), 404, "unknown-model", None) },
+        // duplicate keys: refused, the object and the key named, whichever object they are in
+        c("duplicate coordinate", IP, dup(r#""knee_angle_r":["#, r#""knee_angle_r":[0,0,0,0],"knee_angle_r":["#), 422, "duplicate-key", Some("/kinematics/coordinates")).says(&["knee_angle_r", "twice"]),
+        c("duplicate speed", IAA, dup_iaa(r#""speeds":{"#, r#""speeds":{"hip_flexion_l":[0,0,0,0],"#), 422, "duplicate-key", Some("/kinematics/speeds")).says(&["hip_flexion_l", "twice"]),
+        c("duplicate top-level key", IP, dup(r#""side":"r""#, r#""side":"l","side":"r""#), 422, "duplicate-key", Some("/")).says(&["side", "twice"]),
+        c("duplicate key in a load", IP, dup(r#""name":"right""#, r#""name":"right","name":"left""#), 422, "duplicate-key", Some("/external_loads/forces/0")).says(&["name", "twice"]),
+        c("duplicate muscle force", IP, dup(r#""forces_N":{"#, r#""forces_N":{"vasti_r":[1,1,1,1],"#), 422, "duplicate-key", Some("/actuator_forces/forces_N")).says(&["vasti_r", "twice"]),
+        c("duplicate key written with an escape", IP, dup(r#""knee_angle_r":["#, r#""knee_angle_r":[0,0,0,0],"knee_angle_\u0072":["#), 422, "duplicate-key", Some("/kinematics/coordinates")).says(&["knee_angle_r", "twice"]),
+        c("multipart: duplicate option", IP, mp(|p| set_part(p, "options", r#"{"model_id": "gaitdecomp-default-23dof", "side": "r", "side": "l"}"#.into())), 422, "duplicate-key", Some("options")).says(&["side", "twice"]),
+        c("inspect: duplicate key", INSPECT, Body::Raw("application/json", br#"{"osim": "<a/>", "osim": "<b/>"}"#.to_vec()), 422, "duplicate-key", Some("/")).says(&["osim", "twice"]),
+        // the options part is JSON, the files text
+        c("multipart: options as XML", IP, typed(&[("options", Some("application/xml"))]), 415, "unsupported-media-type", Some("options")).says(&["options", "application/xml"]),
+        c("multipart: options as PNG", IAA, typed(&[("options", Some("image/png"))]), 415, "unsupported-media-type", Some("options")).says(&["options", "image/png"]),
+        c("multipart: kinematics as PNG", IP, typed(&[("kinematics", Some("image/png"))]), 415, "unsupported-media-type", Some("kinematics")).says(&["kinematics", "image/png"]),
+        c("multipart: grf as a zip", IAA, typed(&[("grf", Some("application/zip"))]), 415, "unsupported-media-type", Some("grf")).says(&["grf", "application/zip"]),
+        c("multipart: part in Latin-1", IP, typed(&[("kinematics", Some("text/plain; charset=iso-8859-1"))]), 415, "unsupported-media-type", Some("kinematics")).says(&["kinematics", "iso-8859-1"]),
+        c("multipart: part not UTF-8", IP, Body::Typed({ let mut p = typed_parts(&[]); p[1].1.extend_from_slice(&[0xff, 0xfe]); p }), 400, "invalid-multipart", Some("kinematics")).says(&["kinematics", "UTF-8"]),
+        c("two Content-Type headers", IP, Body::Headers(vec![("content-type", "application/json"), ("content-type", "multipart/form-data; boundary=x")], base().to_string().into_bytes()), 400, "invalid-header", None).says(&["Content-Type", "twice"]),
+        c("two Content-Type headers on inspect", INSPECT, Body::Headers(vec![("content-type", "application/json"), ("content-type", "application/json")], br#"{"osim": "<a/>"}"#.to_vec()), 400, "invalid-header", None).says(&["Content-Type", "twice"]),
+        // input echoed in a problem is cut to an excerpt that says how long it was
+        c("model id of 1.9 MB", IP, with(|v| v["model"] = json!({"id": "m".repeat(1_900_000)})), 404, "unknown-model", Some("/model/id")).says(&["mmm…", "1900000 characters"]).short(),
+        c("coordinate name of 1 MB", IP, with(|v| v["kinematics"]["coordinates"]["k".repeat(1 << 20)] = json!([0.0, 0.0, 0.0, 0.0])), 422, "unknown-coordinate", Some("/kinematics/coordinates/kkk")).says(&["kkk…", "1048576 characters"]).short(),
+        c("unknown field of 1 MB", IP, with(|v| v["z".repeat(1 << 20)] = json!(1)), 422, "invalid-field", None).says(&["zzz…", "1048576 characters"]).short(),
+        c("multipart: unknown part of 1 MB name", IP, mp(|p| p.push((Box::leak("p".repeat(1 << 19).into_boxed_str()), "x".into()))), 400, "invalid-multipart", None).says(&["ppp…", "524288 characters"]).short(),
     ]
 }
 
@@ -328,10 +418,39 @@ fn malformed_requests_get_their_own_4xx_problem() {
                 }
                 Some(cl.post(&url).multipart(form).send())
             }
+            Body::Typed(parts) => {
+                let mut form = Form::new();
+                for (n, t, ct) in parts {
+                    let mut part = Part::bytes(t.clone());
+                    if let Some(ct) = ct {
+                        part = part.mime_str(ct).unwrap();
+                    }
+                    form = form.part(*n, part);
+                }
+                Some(cl.post(&url).multipart(form).send())
+            }
+            Body::Headers(headers, b) => {
+                let mut r = cl.post(&url).body(b.clone());
+                for (k, v) in headers {
+                    r = r.header(*k, *v);
+                }
+                Some(r.send())
+            }
         };
-        let (status, ct, p) = match r {
-            Some(r) => answer(r.expect("request")),
-            None => raw_oversize(&server.addr, case.path, oversize),
+        let (status, ct, challenge, p) = match r {
+            Some(r) => {
+                let r = r.expect("request");
+                let challenge = r
+                    .headers()
+                    .get("www-authenticate")
+                    .map(|v| v.to_str().unwrap().to_string());
+                let (s, ct, p) = answer(r);
+                (s, ct, challenge, p)
+            }
+            None => {
+                let (s, ct, p) = raw_oversize(&server.addr, case.path, oversize);
+                (s, ct, None, p)
+            }
         };
         let kind = p["type"]
             .as_str()
@@ -355,7 +474,14 @@ fn malformed_requests_get_their_own_4xx_problem() {
             && p["title"].is_string()
             && p["request_id"].is_string()
             && p.get("frames").is_none()
-            && p.get("at_t1").is_none();
+            && p.get("at_t1").is_none()
+            && case
+                .detail
+                .iter()
+                .all(|w| p["detail"].as_str().is_some_and(|d| d.contains(w)))
+            && (!case.hint || p["hint"].as_str().is_some_and(|h| !h.is_empty()))
+            && (!case.short || p.to_string().len() <= 2048)
+            && challenge.as_deref() == case.challenge;
         if !ok {
             failures.push(format!(
                 "{}: expected {} {} at {:?}, got {status} {ct} {p}",

@@ -307,23 +307,89 @@ fn api_keys_401_403_and_open_probes() {
     std::fs::write(&keys, "# lab keys\nsecret-key-1\nsecret-key-2\n").unwrap();
     let server = start(|c| c.api_keys_file = Some(keys.clone()));
     let u = server.url();
-    let (s, _, b) = get(&format!("{u}/v1/models"));
+    // RFC 6750 §3: no credential, 401 with the bare challenge; a credential that is not valid,
+    // 401 with error="invalid_token"; never 403 (no key is valid but lacks a permission).
+    let challenge = |r: &reqwest::blocking::Response| {
+        r.headers()
+            .get("www-authenticate")
+            .map(|v| v.to_str().unwrap().to_string())
+    };
+    let bare = Some("Bearer realm=\"gaitdecomp\"".to_string());
+    let invalid = Some("Bearer realm=\"gaitdecomp\", error=\"invalid_token\"".to_string());
+    let cases: Vec<(&str, Option<&str>, u16, &str, &Option<String>)> = vec![
+        ("no Authorization", None, 401, "unauthorized", &bare),
+        (
+            "another scheme",
+            Some("Basic c2VjcmV0LWtleS0xOg=="),
+            401,
+            "unauthorized",
+            &bare,
+        ),
+        (
+            "a wrong key",
+            Some("Bearer wrong"),
+            401,
+            "invalid-token",
+            &invalid,
+        ),
+        (
+            "an empty key",
+            Some("Bearer "),
+            401,
+            "invalid-token",
+            &invalid,
+        ),
+        (
+            "a key's prefix",
+            Some("Bearer secret-key"),
+            401,
+            "invalid-token",
+            &invalid,
+        ),
+        (
+            "the right key, scheme in capitals",
+            Some("BEARER secret-key-1"),
+            200,
+            "",
+            &None,
+        ),
+        ("the right key", Some("Bearer secret-key-2"), 200, "", &None),
+    ];
+    for (name, auth, status, kind, want) in cases {
+        let mut r = client().get(format!("{u}/v1/models"));
+        if let Some(a) = auth {
+            r = r.header("authorization", a);
+        }
+        let r = r.send().unwrap();
+        let got = challenge(&r);
+        let (s, ct, b) = answer(r);
+        assert_eq!((s, &got), (status, want), "{name}: {b}");
+        if status != 200 {
+            assert_eq!(ct, "application/problem+json", "{name}");
+            assert_eq!(
+                b["type"].as_str(),
+                Some(format!("urn:gaitdecomp:problem:{kind}").as_str()),
+                "{name}: {b}"
+            );
+            assert!(
+                b["hint"].as_str().is_some_and(|h| h.contains("Bearer")),
+                "{name}: {b}"
+            );
+        }
+    }
+    // two Authorization headers: a malformed request (400), whichever key is first
+    let r = client()
+        .get(format!("{u}/v1/models"))
+        .header("authorization", "Bearer secret-key-1")
+        .header("authorization", "Bearer wrong")
+        .send()
+        .unwrap();
+    let (s, _, b) = answer(r);
     assert_eq!(
         (s, b["type"].as_str()),
-        (401, Some("urn:gaitdecomp:problem:unauthorized"))
+        (400, Some("urn:gaitdecomp:problem:invalid-header")),
+        "{b}"
     );
-    let r = client()
-        .get(format!("{u}/v1/models"))
-        .bearer_auth("wrong")
-        .send()
-        .unwrap();
-    assert_eq!(answer(r).0, 403);
-    let r = client()
-        .get(format!("{u}/v1/models"))
-        .bearer_auth("secret-key-2")
-        .send()
-        .unwrap();
-    assert_eq!(answer(r).0, 200);
     assert_eq!(get(&format!("{u}/healthz")).0, 200);
     assert_eq!(get(&format!("{u}/readyz")).0, 200);
     let _ = std::fs::remove_dir_all(dir);

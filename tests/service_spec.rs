@@ -302,3 +302,94 @@ fn every_documented_field_is_read_and_no_other_is_accepted() {
     println!("{checked} field checks");
     assert!(checked > 60);
 }
+
+/// Whether `v` satisfies `schema`'s `required` and `not: {required}` (what the oneOf branches of
+/// ModelRef are made of).
+fn branch_holds(branch: &Value, v: &Value) -> bool {
+    let has = |k: &Value| v.get(k.as_str().unwrap()).is_some();
+    let required = branch["required"]
+        .as_array()
+        .map_or(true, |r| r.iter().all(has));
+    let excluded = branch["not"]["required"]
+        .as_array()
+        .is_some_and(|r| r.iter().all(has));
+    required && !excluded
+}
+
+#[test]
+fn model_ref_needs_exactly_one_of_id_and_osim_in_spec_and_server() {
+    let spec = spec();
+    let schema = &spec["components"]["schemas"]["ModelRef"];
+    let branches = schema["oneOf"].as_array().expect("ModelRef oneOf");
+    let server = start(|_| {});
+    let url = format!("{}/v1/induced-positions", server.url());
+    let osim = gaitdecomp::service::models::DEFAULT_MODEL_OSIM;
+    let id = "gaitdecomp-default-23dof";
+    let candidates = [
+        json!({}),
+        json!({"id": id}),
+        json!({"osim": osim}),
+        json!({"id": id, "osim": osim}),
+        json!({"actuators_xml": "<OpenSimDocument/>"}),
+    ];
+    for model in candidates {
+        let spec_valid = branches.iter().filter(|b| branch_holds(b, &model)).count() == 1;
+        let mut req = standing_request(4, Some(20.0));
+        req["model"] = model.clone();
+        let (s, _, p) = post_json(&url, &req);
+        let server_refuses = p["type"] == "urn:gaitdecomp:problem:invalid-model-reference";
+        assert_eq!(
+            spec_valid,
+            !server_refuses,
+            "model keys {:?}: the spec says {}, the server answers {s} {}",
+            model.as_object().unwrap().keys().collect::<Vec<_>>(),
+            if spec_valid { "valid" } else { "invalid" },
+            p["type"]
+        );
+        if server_refuses {
+            assert_eq!((s, p["pointer"].as_str()), (422, Some("/model")), "{p}");
+        }
+    }
+}
+
+#[test]
+fn multipart_parts_are_documented_as_the_server_reads_them() {
+    let spec = spec();
+    for (path, schema) in [
+        ("/v1/induced-positions", "InducedPositionsMultipart"),
+        ("/v1/induced-accelerations", "InducedAccelerationsMultipart"),
+    ] {
+        let content = &spec["paths"][path]["post"]["requestBody"]["content"]["multipart/form-data"];
+        let props = spec["components"]["schemas"][schema]["properties"]
+            .as_object()
+            .unwrap();
+        for (name, sub) in props {
+            let encoding = content["encoding"][name]["contentType"]
+                .as_str()
+                .unwrap_or_else(|| panic!("{path}: no encoding for part {name}"));
+            let documented: Vec<&str> = encoding.split(',').map(str::trim).collect();
+            if name == "options" {
+                assert_eq!(
+                    documented,
+                    gaitdecomp::service::multipart::OPTIONS_MEDIA_TYPES,
+                    "{path} {name}"
+                );
+            } else {
+                // text the server reads as UTF-8, not binary
+                assert_eq!(sub["contentMediaType"], "text/plain", "{path} {name}");
+                assert!(sub.get("format").is_none(), "{path} {name}: {sub}");
+                assert!(
+                    sub["description"]
+                        .as_str()
+                        .is_some_and(|d| d.contains("UTF-8")),
+                    "{path} {name}"
+                );
+                assert_eq!(
+                    documented,
+                    gaitdecomp::service::multipart::FILE_MEDIA_TYPES,
+                    "{path} {name}"
+                );
+            }
+        }
+    }
+}

@@ -19,7 +19,7 @@ use subtle::ConstantTimeEq;
 use tracing::Instrument;
 
 use crate::service::config::Config;
-use crate::service::error::ApiError;
+use crate::service::error::{excerpted, ApiError};
 use crate::service::metrics::Metrics;
 use crate::service::models::Registry;
 use crate::service::pool::Pool;
@@ -149,11 +149,14 @@ pub fn router(state: Arc<AppState>) -> Router {
                 path: req.uri().path().to_string(),
             }
         })
+        .layer(middleware::from_fn(single_headers))
         .layer(middleware::from_fn_with_state(state.clone(), observe))
         .with_state(state)
 }
 
-/// Bearer API keys, compared in constant time.
+/// Bearer API keys (RFC 6750), compared in constant time: no bearer credential is 401 with the
+/// bare challenge, one that is not a key 401 with `error="invalid_token"` (§3.1). The scheme's
+/// name is case-insensitive (RFC 9110 §11.1).
 async fn auth(State(state): State<Arc<AppState>>, req: Request, next: Next) -> Response {
     let Some(keys) = &state.keys else {
         return next.run(req).await;
@@ -161,22 +164,50 @@ async fn auth(State(state): State<Arc<AppState>>, req: Request, next: Next) -> R
     let Some(value) = req.headers().get(header::AUTHORIZATION) else {
         return ApiError::Unauthorized.into_response();
     };
-    let Some(token) = value.to_str().ok().and_then(|v| {
-        v.strip_prefix("Bearer ")
-            .or_else(|| v.strip_prefix("bearer "))
-    }) else {
-        return ApiError::Unauthorized.into_response();
+    let value = value.as_bytes();
+    let (scheme, token) = match value.iter().position(|&b| b == b' ') {
+        Some(i) => (&value[..i], &value[i + 1..]),
+        None => (value, &[][..]),
     };
-    let token = token.trim().as_bytes();
+    if !scheme.eq_ignore_ascii_case(b"bearer") {
+        return ApiError::Unauthorized.into_response();
+    }
+    let token = token.trim_ascii();
     let mut ok = subtle::Choice::from(0u8);
     for k in keys {
         ok |= k.as_slice().ct_eq(token);
     }
-    if bool::from(ok) {
+    if bool::from(ok) && !token.is_empty() {
         next.run(req).await
     } else {
-        ApiError::Forbidden.into_response()
+        ApiError::InvalidToken.into_response()
     }
+}
+
+/// Headers that mean one thing: given twice, which one is meant is ambiguous (a proxy and the
+/// service may each read another), so the request is refused (400), on every route.
+const SINGLE_HEADERS: &[(header::HeaderName, &str)] = &[
+    (header::CONTENT_TYPE, "Content-Type"),
+    (header::CONTENT_LENGTH, "Content-Length"),
+    (header::AUTHORIZATION, "Authorization"),
+];
+
+async fn single_headers(req: Request, next: Next) -> Response {
+    for (h, name) in SINGLE_HEADERS {
+        let count = req.headers().get_all(h).iter().count();
+        if count > 1 {
+            return ApiError::InvalidHeader { name, count }.into_response();
+        }
+    }
+    let count = req.headers().get_all("x-request-id").iter().count();
+    if count > 1 {
+        return ApiError::InvalidHeader {
+            name: "X-Request-Id",
+            count,
+        }
+        .into_response();
+    }
+    next.run(req).await
 }
 
 fn valid_request_id(v: &str) -> bool {
@@ -216,9 +247,16 @@ async fn observe(State(state): State<Arc<AppState>>, req: Request, next: Next) -
         let bytes = axum::body::to_bytes(body, 1 << 20)
             .await
             .unwrap_or_default();
-        let mut v: Value = serde_json::from_slice(&bytes).unwrap_or(Value::Null);
+        // Problems are short (their echoes of the request are excerpts), so this never fails;
+        // if it did, the answer would still be a problem, not `null`.
+        let mut v: Value = serde_json::from_slice(&bytes).unwrap_or_else(|_| {
+            ApiError::Internal {
+                detail: "the problem document could not be built".into(),
+            }
+            .problem()
+        });
         if let Value::Object(m) = &mut v {
-            m.insert("instance".into(), Value::String(path.clone()));
+            m.insert("instance".into(), Value::String(excerpted(&path)));
             m.insert("request_id".into(), Value::String(request_id.clone()));
         }
         let body = serde_json::to_vec(&v).unwrap_or_default();

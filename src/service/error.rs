@@ -59,8 +59,14 @@ pub enum ApiError {
     NotFound { path: String },
     /// A method the route does not have (405 `method-not-allowed`).
     MethodNotAllowed { allowed: &'static str },
-    /// Content-Type not accepted (415 `unsupported-media-type`).
-    UnsupportedMediaType { got: String, accepted: &'static str },
+    /// Content-Type not accepted (415 `unsupported-media-type`), of the body or of a part.
+    UnsupportedMediaType {
+        got: String,
+        accepted: &'static str,
+        part: Option<String>,
+    },
+    /// A header that must be given at most once is repeated (400 `invalid-header`).
+    InvalidHeader { name: &'static str, count: usize },
     /// Body above the limit (413 `body-too-large`).
     BodyTooLarge { limit: usize },
     /// A frame, coordinate or model-size limit (413 `limit-exceeded`).
@@ -74,13 +80,14 @@ pub enum ApiError {
     InvalidMultipart {
         detail: String,
         part: Option<String>,
+        hint: Option<String>,
     },
     /// An error of the library: kind from `Error::kind()` (422).
     Library { error: Error, at: Location },
     /// No API key (401 `unauthorized`).
     Unauthorized,
-    /// A key that is not accepted (403 `forbidden`).
-    Forbidden,
+    /// A credential that is not one of the service's keys (401 `invalid-token`, RFC 6750 §3.1).
+    InvalidToken,
     /// Queue full (503 `overloaded`, `Retry-After`).
     Overloaded { retry_after_s: u64 },
     /// The per-request deadline passed (504 `deadline-exceeded`).
@@ -110,9 +117,9 @@ impl ApiError {
 
     pub fn with_hint(mut self, h: impl Into<String>) -> Self {
         match &mut self {
-            ApiError::Invalid { hint, .. } | ApiError::InvalidField { hint, .. } => {
-                *hint = Some(h.into())
-            }
+            ApiError::Invalid { hint, .. }
+            | ApiError::InvalidField { hint, .. }
+            | ApiError::InvalidMultipart { hint, .. } => *hint = Some(h.into()),
             _ => {}
         }
         self
@@ -136,9 +143,10 @@ impl ApiError {
             ApiError::BodyTooLarge { .. } => "body-too-large".into(),
             ApiError::LimitExceeded { .. } => "limit-exceeded".into(),
             ApiError::InvalidMultipart { .. } => "invalid-multipart".into(),
+            ApiError::InvalidHeader { .. } => "invalid-header".into(),
             ApiError::Library { error, .. } => error.kind(),
             ApiError::Unauthorized => "unauthorized".into(),
-            ApiError::Forbidden => "forbidden".into(),
+            ApiError::InvalidToken => "invalid-token".into(),
             ApiError::Overloaded { .. } => "overloaded".into(),
             ApiError::DeadlineExceeded { .. } => "deadline-exceeded".into(),
             ApiError::Internal { .. } => "internal-error".into(),
@@ -148,9 +156,9 @@ impl ApiError {
 
     pub fn status(&self) -> StatusCode {
         match self {
-            ApiError::InvalidJson { .. } | ApiError::InvalidMultipart { .. } => {
-                StatusCode::BAD_REQUEST
-            }
+            ApiError::InvalidJson { .. }
+            | ApiError::InvalidMultipart { .. }
+            | ApiError::InvalidHeader { .. } => StatusCode::BAD_REQUEST,
             ApiError::InvalidField { .. } | ApiError::Invalid { .. } | ApiError::Library { .. } => {
                 StatusCode::UNPROCESSABLE_ENTITY
             }
@@ -160,8 +168,7 @@ impl ApiError {
             ApiError::BodyTooLarge { .. } | ApiError::LimitExceeded { .. } => {
                 StatusCode::PAYLOAD_TOO_LARGE
             }
-            ApiError::Unauthorized => StatusCode::UNAUTHORIZED,
-            ApiError::Forbidden => StatusCode::FORBIDDEN,
+            ApiError::Unauthorized | ApiError::InvalidToken => StatusCode::UNAUTHORIZED,
             ApiError::Overloaded { .. } | ApiError::ShuttingDown => StatusCode::SERVICE_UNAVAILABLE,
             ApiError::DeadlineExceeded { .. } => StatusCode::GATEWAY_TIMEOUT,
             ApiError::Internal { .. } => StatusCode::INTERNAL_SERVER_ERROR,
@@ -180,6 +187,7 @@ impl ApiError {
             ApiError::BodyTooLarge { .. } => "Request body too large".into(),
             ApiError::LimitExceeded { .. } => "A size limit of the service is exceeded".into(),
             ApiError::InvalidMultipart { .. } => "Malformed multipart/form-data body".into(),
+            ApiError::InvalidHeader { .. } => "A header is repeated".into(),
             ApiError::Library { error, .. } => match error {
                 Error::Model { .. } => "The model cannot be used".into(),
                 Error::Storage(_) => "A data series or storage file is malformed".into(),
@@ -187,7 +195,7 @@ impl ApiError {
                 Error::Input(i) => input_title(i.kind).into(),
             },
             ApiError::Unauthorized => "An API key is required".into(),
-            ApiError::Forbidden => "The API key is not accepted".into(),
+            ApiError::InvalidToken => "The API key is not accepted".into(),
             ApiError::Overloaded { .. } => "The service is at capacity".into(),
             ApiError::DeadlineExceeded { .. } => {
                 "The analysis did not finish before the deadline".into()
@@ -252,9 +260,31 @@ impl ApiError {
                 format!("no route {path}")
             }
             ApiError::MethodNotAllowed { allowed } => format!("allowed: {allowed}"),
-            ApiError::UnsupportedMediaType { got, accepted } => {
+            ApiError::UnsupportedMediaType {
+                got,
+                accepted,
+                part,
+            } => {
                 hint = Some(format!("send Content-Type: {accepted}"));
-                format!("Content-Type '{got}' is not accepted here")
+                match part {
+                    Some(name) => {
+                        loc.part = Some(name.clone());
+                        format!("part '{name}' has Content-Type '{got}', not accepted for it")
+                    }
+                    None => format!("Content-Type '{got}' is not accepted here"),
+                }
+            }
+            ApiError::InvalidHeader { name, count } => {
+                hint = Some(
+                    "send each of Content-Type, Content-Length, Authorization and X-Request-Id at most once"
+                        .into(),
+                );
+                let times = if *count == 2 {
+                    "twice".to_string()
+                } else {
+                    format!("{count} times")
+                };
+                format!("header {name} is given {times}: which one is meant is ambiguous")
             }
             ApiError::BodyTooLarge { limit } => {
                 hint =
@@ -271,8 +301,13 @@ impl ApiError {
                 hint = Some("split the trial or raise the service's limit".into());
                 format!("{what}: {value} exceeds the limit of {limit}")
             }
-            ApiError::InvalidMultipart { detail, part } => {
+            ApiError::InvalidMultipart {
+                detail,
+                part,
+                hint: h,
+            } => {
                 loc.part = part.clone();
+                hint = h.clone();
                 detail.clone()
             }
             ApiError::Library { error, at } => {
@@ -283,7 +318,13 @@ impl ApiError {
                 hint = Some("send Authorization: Bearer <api key>".into());
                 "this route needs an API key".into()
             }
-            ApiError::Forbidden => "the API key sent is not one of the service's keys".into(),
+            ApiError::InvalidToken => {
+                hint = Some(
+                    "send Authorization: Bearer <api key>, a key of the service's --api-keys-file"
+                        .into(),
+                );
+                "the API key sent is not one of the service's keys".into()
+            }
             ApiError::Overloaded { retry_after_s } => {
                 hint = Some(format!("retry after {retry_after_s} s"));
                 "every worker is busy and the queue is full".into()
@@ -298,24 +339,26 @@ impl ApiError {
             ApiError::Internal { detail } => detail.clone(),
             ApiError::ShuttingDown => "the service is draining; retry on another replica".into(),
         };
-        p.insert("detail".into(), json!(detail));
+        // Every text that can echo the request (a name, an id, a key, a value) is cut here, in
+        // one place, to excerpts: a problem stays short whatever was sent.
+        p.insert("detail".into(), json!(excerpted(&detail)));
         if let Some(v) = loc.pointer.filter(|v| !v.is_empty()) {
-            p.insert("pointer".into(), json!(v));
+            p.insert("pointer".into(), json!(excerpted_pointer(&v)));
         }
         if let Some(v) = loc.part {
-            p.insert("part".into(), json!(v));
+            p.insert("part".into(), json!(excerpted(&v)));
         }
         if let Some(v) = loc.line {
             p.insert("line".into(), json!(v));
         }
         if let Some(v) = loc.column {
-            p.insert("column".into(), json!(v));
+            p.insert("column".into(), json!(excerpted(&v)));
         }
         if let Some(v) = loc.element {
-            p.insert("element".into(), json!(v));
+            p.insert("element".into(), json!(excerpted(&v)));
         }
         if let Some(h) = hint {
-            p.insert("hint".into(), json!(h));
+            p.insert("hint".into(), json!(excerpted(&h)));
         }
         Value::Object(p)
     }
@@ -407,6 +450,14 @@ impl IntoResponse for ApiError {
                     HeaderValue::from_static("Bearer realm=\"gaitdecomp\""),
                 );
             }
+            ApiError::InvalidToken => {
+                r.headers_mut().insert(
+                    header::WWW_AUTHENTICATE,
+                    HeaderValue::from_static(
+                        "Bearer realm=\"gaitdecomp\", error=\"invalid_token\"",
+                    ),
+                );
+            }
             ApiError::MethodNotAllowed { allowed } => {
                 r.headers_mut()
                     .insert(header::ALLOW, HeaderValue::from_static(allowed));
@@ -463,6 +514,7 @@ fn input_title(kind: &str) -> &'static str {
         }
         "invalid-encoding" => "A part is not valid text",
         "invalid-model-reference" => "The model reference is not valid",
+        "duplicate-key" => "A JSON object has the same key twice",
         _ => "The inputs do not fit together",
     }
 }
@@ -475,10 +527,16 @@ pub fn parse_json<T: serde::de::DeserializeOwned>(body: &[u8]) -> Result<T, ApiE
     // on an 800 kB trial). Only when it fails is the body read again: as a plain JSON value,
     // to tell a broken body (400, whatever its shape) from a wrong shape (422), and with the
     // path tracked, to say where the shape is wrong.
+    // serde keeps the last of a key given twice in a map (a derived struct refuses its own
+    // fields twice, with a less useful message): a scan of the body's structure, cheap beside the
+    // typed pass, refuses any object with a key twice, whatever the object.
     let mut de = serde_json::Deserializer::from_slice(body);
     if let Ok(v) = T::deserialize(&mut de) {
         if de.end().is_ok() {
-            return Ok(v);
+            return match duplicate_key(body) {
+                Some(e) => Err(e),
+                None => Ok(v),
+            };
         }
     }
     if let Err(e) = serde_json::from_slice::<serde_json::Value>(body) {
@@ -487,6 +545,9 @@ pub fn parse_json<T: serde::de::DeserializeOwned>(body: &[u8]) -> Result<T, ApiE
             line: e.line(),
             column: e.column(),
         });
+    }
+    if let Some(e) = duplicate_key(body) {
+        return Err(e);
     }
     let mut de = serde_json::Deserializer::from_slice(body);
     let typed: Result<T, _> = serde_path_to_error::deserialize(&mut de);
@@ -528,5 +589,194 @@ fn json_error(e: serde_path_to_error::Error<serde_json::Error>) -> ApiError {
         detail: format!("{pointer}: {msg}"),
         pointer,
         hint: Some("see the request schema in GET /openapi.json".into()),
+    }
+}
+
+/// At most this many characters of one echoed word (a name, an id, a key) in a problem.
+pub const EXCERPT_CHARS: usize = 200;
+/// At most this many characters in one field of a problem.
+pub const FIELD_CHARS: usize = 8192;
+
+const QUOTES: &[char] = &[
+    '\'', '"', '`', '(', ')', '[', ']', '{', '}', ',', ';', ':', '.',
+];
+
+/// `s` with every word (run of non-blank characters) longer than [`EXCERPT_CHARS`] cut to its
+/// first characters, "…" and its length ("'mmmm…' (1900000 characters)"), and the whole cut at
+/// [`FIELD_CHARS`] characters the same way.
+pub fn excerpted(s: &str) -> String {
+    if s.len() <= EXCERPT_CHARS {
+        return s.to_string();
+    }
+    let mut out = String::new();
+    for piece in s.split_inclusive(char::is_whitespace) {
+        let word = piece.trim_end_matches(char::is_whitespace);
+        let blank = &piece[word.len()..];
+        if word.len() <= EXCERPT_CHARS || word.chars().count() <= EXCERPT_CHARS {
+            out.push_str(piece);
+            continue;
+        }
+        let core = word.trim_start_matches(QUOTES);
+        let lead = &word[..word.len() - core.len()];
+        let core = core.trim_end_matches(QUOTES);
+        let trail = &word[lead.len() + core.len()..];
+        let n = core.chars().count();
+        let head: String = core.chars().take(EXCERPT_CHARS).collect();
+        out.push_str(lead);
+        out.push_str(&head);
+        if n > EXCERPT_CHARS {
+            out.push('…');
+        }
+        out.push_str(trail);
+        if n > EXCERPT_CHARS {
+            out.push_str(&format!(" ({n} characters)"));
+        }
+        out.push_str(blank);
+    }
+    let n = out.chars().count();
+    if n > FIELD_CHARS {
+        let mut cut: String = out.chars().take(FIELD_CHARS).collect();
+        cut.push_str(&format!("… ({n} characters in all)"));
+        return cut;
+    }
+    out
+}
+
+/// A JSON pointer with each segment cut as [`excerpted`] cuts words.
+fn excerpted_pointer(p: &str) -> String {
+    if p.len() <= EXCERPT_CHARS {
+        return p.to_string();
+    }
+    let segs: Vec<String> = p
+        .split('/')
+        .map(|seg| {
+            let n = seg.chars().count();
+            if n <= EXCERPT_CHARS {
+                seg.to_string()
+            } else {
+                let head: String = seg.chars().take(EXCERPT_CHARS).collect();
+                format!("{head}… ({n} characters)")
+            }
+        })
+        .collect();
+    excerpted(&segs.join("/"))
+}
+
+/// The first key given twice in one object of `body` (well-formed JSON, already checked), as a
+/// 422 `duplicate-key` at the pointer of that object. One pass over the bytes, no allocation but
+/// a set of keys per object.
+pub fn duplicate_key(body: &[u8]) -> Option<ApiError> {
+    use std::borrow::Cow;
+    use std::collections::HashSet;
+    enum Frame<'a> {
+        Object {
+            keys: HashSet<Cow<'a, [u8]>>,
+            key: Cow<'a, [u8]>,
+            expect_key: bool,
+        },
+        Array {
+            index: usize,
+        },
+    }
+    let mut stack: Vec<Frame> = Vec::new();
+    let n = body.len();
+    let mut i = 0;
+    while i < n {
+        match body[i] {
+            b'"' => {
+                let start = i + 1;
+                let mut j = start;
+                let mut escaped = false;
+                while j < n && body[j] != b'"' {
+                    if body[j] == b'\\' {
+                        escaped = true;
+                        j += 1;
+                    }
+                    j += 1;
+                }
+                if let Some(Frame::Object {
+                    keys,
+                    key,
+                    expect_key,
+                }) = stack.last_mut()
+                {
+                    if *expect_key {
+                        let k: Cow<[u8]> = if escaped {
+                            match serde_json::from_slice::<String>(&body[i..(j + 1).min(n)]) {
+                                Ok(s) => Cow::Owned(s.into_bytes()),
+                                Err(_) => Cow::Borrowed(&body[start..j.min(n)]),
+                            }
+                        } else {
+                            Cow::Borrowed(&body[start..j.min(n)])
+                        };
+                        if !keys.insert(k.clone()) {
+                            return Some(duplicate(&stack_pointer(&stack), &k, body, i));
+                        }
+                        *key = k;
+                        *expect_key = false;
+                    }
+                }
+                i = j;
+            }
+            b'{' => stack.push(Frame::Object {
+                keys: HashSet::new(),
+                key: Cow::Borrowed(&[]),
+                expect_key: true,
+            }),
+            b'[' => stack.push(Frame::Array { index: 0 }),
+            b'}' | b']' => {
+                stack.pop();
+            }
+            b',' => match stack.last_mut() {
+                Some(Frame::Object { expect_key, .. }) => *expect_key = true,
+                Some(Frame::Array { index }) => *index += 1,
+                None => {}
+            },
+            _ => {}
+        }
+        i += 1;
+    }
+    return None;
+
+    /// The pointer of the innermost object: the keys and indices of the frames above it.
+    fn stack_pointer(stack: &[Frame]) -> String {
+        let mut p = String::new();
+        for f in &stack[..stack.len().saturating_sub(1)] {
+            p.push('/');
+            match f {
+                Frame::Object { key, .. } => p.push_str(
+                    &String::from_utf8_lossy(key)
+                        .replace('~', "~0")
+                        .replace('/', "~1"),
+                ),
+                Frame::Array { index } => p.push_str(&index.to_string()),
+            }
+        }
+        if p.is_empty() {
+            p.push('/');
+        }
+        p
+    }
+
+    /// The problem, with the line of the second occurrence (lines are not counted while
+    /// scanning: that would cost every valid request).
+    fn duplicate(pointer: &str, key: &[u8], body: &[u8], at: usize) -> ApiError {
+        let line = 1 + body[..at].iter().filter(|&&b| b == b'\n').count();
+        let key = String::from_utf8_lossy(key);
+        ApiError::Invalid {
+            kind: "duplicate-key",
+            detail: format!(
+                "key '{key}' is given twice in the object at {pointer} (again at line {line})"
+            ),
+            at: Location {
+                pointer: Some(pointer.to_string()),
+                line: Some(line),
+                ..Location::default()
+            },
+            hint: Some(
+                "give each key of an object once: which of two values is meant is ambiguous (RFC 8259 §4), so neither is kept"
+                    .into(),
+            ),
+        }
     }
 }

@@ -34,6 +34,49 @@ pub const PARTS: &[&str] = &[
     "grf",
 ];
 
+/// The media types of the `options` part (or none: a part without a Content-Type).
+pub const OPTIONS_MEDIA_TYPES: &[&str] = &["application/json", "text/plain"];
+
+/// The media types of the file parts (or none), besides any `text/*`: what browsers and curl
+/// label .sto, .mot, .osim and .xml files with. The contents are read as UTF-8 text whatever
+/// the label; a `charset` other than UTF-8 (or its subset US-ASCII) is refused.
+pub const FILE_MEDIA_TYPES: &[&str] = &["text/*", "application/xml", "application/octet-stream"];
+
+/// Refuses a part whose Content-Type is not one of its kind's (415, the part named).
+fn check_part_type(name: &str, ct: Option<String>) -> Result<(), ApiError> {
+    let Some(full) = ct else { return Ok(()) };
+    let mut fields = full.split(';');
+    let essence = fields.next().unwrap_or("").trim().to_ascii_lowercase();
+    let (ok, accepted) = if name == "options" {
+        (
+            OPTIONS_MEDIA_TYPES.contains(&essence.as_str()),
+            "application/json (or text/plain, or none) for the options part",
+        )
+    } else {
+        (
+            essence.starts_with("text/") || FILE_MEDIA_TYPES.contains(&essence.as_str()),
+            "text/plain (any text/*, application/xml, application/octet-stream, or none) for a file part: the file as UTF-8 text",
+        )
+    };
+    let charset_ok = fields.all(|param| match param.split_once('=') {
+        Some((k, v)) if k.trim().eq_ignore_ascii_case("charset") => {
+            let v = v.trim().trim_matches('"');
+            ["utf-8", "utf8", "us-ascii"]
+                .iter()
+                .any(|c| v.eq_ignore_ascii_case(c))
+        }
+        _ => true,
+    });
+    if ok && charset_ok {
+        return Ok(());
+    }
+    Err(ApiError::UnsupportedMediaType {
+        got: full,
+        accepted,
+        part: Some(name.to_string()),
+    })
+}
+
 /// The `options` part of a multipart induced position analysis.
 #[derive(Debug, Clone, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -82,6 +125,7 @@ fn bad(detail: impl Into<String>, part: Option<&str>) -> ApiError {
     ApiError::InvalidMultipart {
         detail: detail.into(),
         part: part.map(str::to_string),
+        hint: None,
     }
 }
 
@@ -112,20 +156,23 @@ pub async fn read_parts(headers: &HeaderMap, body: axum::body::Bytes) -> Result<
         };
         let name = field.name().unwrap_or_default().to_string();
         if !PARTS.contains(&name.as_str()) {
-            return Err(bad(
-                format!("unknown part '{name}'; the parts are: {}", PARTS.join(", ")),
-                Some(&name),
-            ));
+            return Err(bad(format!("unknown part '{name}'"), Some(&name))
+                .with_hint(format!("the parts are: {}", PARTS.join(", "))));
         }
         if parts.contains_key(&name) {
-            return Err(bad(format!("part '{name}' is given twice"), Some(&name)));
+            return Err(bad(format!("part '{name}' is given twice"), Some(&name))
+                .with_hint("send each part at most once"));
         }
+        check_part_type(&name, field.content_type().map(|m| m.to_string()))?;
         let data = field
             .bytes()
             .await
             .map_err(|e| bad(format!("cannot read part '{name}': {e}"), Some(&name)))?;
-        let text = String::from_utf8(data.to_vec())
-            .map_err(|e| bad(format!("part '{name}' is not UTF-8 text: {e}"), Some(&name)))?;
+        let text = String::from_utf8(data.to_vec()).map_err(|e| {
+            bad(format!("part '{name}' is not UTF-8 text: {e}"), Some(&name)).with_hint(
+                "send the file as UTF-8 text (OpenSim writes its files in UTF-8 or ASCII)",
+            )
+        })?;
         parts.insert(name, text);
     }
     Ok(Parts { parts })
@@ -344,6 +391,7 @@ fn in_options_part(e: ApiError) -> ApiError {
         ApiError::InvalidJson { detail, .. } => ApiError::InvalidMultipart {
             detail: format!("part 'options' is not well-formed JSON: {detail}"),
             part: Some("options".into()),
+            hint: Some("the options part is one JSON object (RFC 8259)".into()),
         },
         ApiError::InvalidField {
             detail,

@@ -74,6 +74,7 @@ async fn read_body(state: &AppState, headers: &HeaderMap, body: Body) -> Result<
             ApiError::InvalidMultipart {
                 detail: format!("cannot read the request body: {e}"),
                 part: None,
+                hint: None,
             }
         }
     })
@@ -179,6 +180,7 @@ async fn analysis(
             return Err(ApiError::UnsupportedMediaType {
                 got: media,
                 accepted: "application/json or multipart/form-data",
+                part: None,
             })
         }
     };
@@ -272,6 +274,7 @@ pub async fn inspect_model(
                 return Err(ApiError::UnsupportedMediaType {
                     got: media,
                     accepted: "application/json or application/xml",
+                    part: None,
                 })
             }
         };
