@@ -397,7 +397,16 @@ fn moco_walk_runs_through_iaa() {
     let dir = std::env::temp_dir().join(format!("gaitdecomp_fbp_{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let model_file = dir.join("rajagopal2016_function_based.osim");
-    std::fs::write(&model_file, moco_walk_model_text(&shared)).unwrap();
+    let text = moco_walk_model_text(&shared);
+    let muscles: Vec<String> = parse_osim(&text)
+        .unwrap()
+        .forces
+        .iter()
+        .filter(|f| f.force.is_muscle())
+        .map(|f| f.name.clone())
+        .collect();
+    assert_eq!(muscles.len(), 80);
+    std::fs::write(&model_file, text).unwrap();
     let d = shared.join("opensim/trials/rajagopal2016_walk");
     let args = IaaArgs {
         model: model_file,
@@ -412,6 +421,14 @@ fn moco_walk_runs_through_iaa() {
     let result = run(&args, 1);
     std::fs::remove_dir_all(&dir).ok();
     let (out, _warnings) = result.unwrap();
+    // The same frames with the model's own GeometryPaths (wrapping, unscaled): the paths were
+    // fitted to another (scaled, modified) model, so only the direction of each muscle's
+    // induced accelerations is compared.
+    let geometry = IaaArgs {
+        model: shared.join("opensim/models/Rajagopal2016.osim"),
+        ..args.clone()
+    };
+    let (reference, _) = run(&geometry, 1).unwrap();
     let contributors: Vec<&str> = out["contributors"]
         .as_array()
         .unwrap()
@@ -432,9 +449,29 @@ fn moco_walk_runs_through_iaa() {
             }
         }
     }
+    let mut cosines = Vec::new();
+    for (fr, rf) in frames.iter().zip(reference["frames"].as_array().unwrap()) {
+        for name in &muscles {
+            let (a, b) = (floats(&fr["acc"][name]), floats(&rf["acc"][name]));
+            let dot: f64 = a.iter().zip(&b).map(|(x, y)| x * y).sum();
+            let na = a.iter().map(|x| x * x).sum::<f64>().sqrt();
+            let nb = b.iter().map(|x| x * x).sum::<f64>().sqrt();
+            if na > 0.0 && nb > 0.0 {
+                cosines.push(dot / (na * nb));
+            }
+        }
+    }
+    cosines.sort_by(f64::total_cmp);
+    let median = cosines[cosines.len() / 2];
+    let above = cosines.iter().filter(|&&c| c > 0.9).count();
     println!(
-        "iaa on Rajagopal2016 with 80 FunctionBasedPaths: 2 frames, {n} accelerations, all finite"
+        "iaa on Rajagopal2016 with 80 FunctionBasedPaths: 2 frames, {n} accelerations, all \
+         finite; against the GeometryPath model, cosine of each muscle's acceleration vector: \
+         median {median:.3}, {above} of {} above 0.9, lowest {:.3}",
+        cosines.len(),
+        cosines[0]
     );
+    assert!(median > 0.95 && cosines[0] > 0.5, "{cosines:?}");
 }
 
 // --- refusals -----------------------------------------------------------------------------------

@@ -57,6 +57,10 @@ pub struct GeometryPath {
 ///   (`produceForces` applies only mobility forces: tension·r_i);
 /// * lengthening speed = `lengthening_speed(q_c, u_c)`, or −Σ r_i·q̇_i with the moment arms
 ///   above (given or derived) when no function is given.
+///
+/// Unlike a GeometryPath's, these moment arms ignore CoordinateCouplerConstraints (no
+/// MomentArmSolver): about a coupled coordinate that is not listed OpenSim reports 0, even
+/// where the coupling vector of `geometry::moment_arm` would give a nonzero value.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FunctionBasedPath {
     /// Model coordinate indices, distinct, in argument order.
