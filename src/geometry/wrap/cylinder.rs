@@ -461,4 +461,222 @@ mod tests {
         assert_eq!(plus_y.code, WrapAction::Wrapped);
         assert!(plus_y.length > free.length);
     }
+
+    /// A deterministic pseudo-random sweep of segments (SplitMix64).
+    struct Rng(u64);
+    impl Rng {
+        fn next(&mut self) -> u64 {
+            self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+            let mut z = self.0;
+            z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+            z ^ (z >> 31)
+        }
+        /// Uniform in [0, 1).
+        fn unit(&mut self) -> f64 {
+            (self.next() >> 11) as f64 / (1u64 << 53) as f64
+        }
+        fn range(&mut self, lo: f64, hi: f64) -> f64 {
+            lo + (hi - lo) * self.unit()
+        }
+        fn pick<T: Copy>(&mut self, items: &[T]) -> T {
+            items[(self.next() % items.len() as u64) as usize]
+        }
+    }
+
+    /// FNV-1a over the bytes of 64-bit words.
+    struct Fnv(u64);
+    impl Fnv {
+        fn word(&mut self, w: u64) {
+            for byte in w.to_le_bytes() {
+                self.0 ^= byte as u64;
+                self.0 = self.0.wrapping_mul(0x0000_0100_0000_01b3);
+            }
+        }
+        fn v3(&mut self, v: &V3) {
+            self.word(v.x.to_bits());
+            self.word(v.y.to_bits());
+            self.word(v.z.to_bits());
+        }
+    }
+
+    fn bits(v: &V3) -> [u64; 3] {
+        [v.x.to_bits(), v.y.to_bits(), v.z.to_bits()]
+    }
+
+    /// A point at distance `rho` from the axis, at angle `phi`, height `z`.
+    fn polar(rho: f64, phi: f64, z: f64) -> V3 {
+        V3::new(rho * phi.cos(), rho * phi.sin(), z)
+    }
+
+    /// One segment of the sweep around a cylinder of this radius and length: general
+    /// positions, parallel to the axis, an end inside the radius, through or grazing the axis,
+    /// dyadic grid points (exact zeros and signed zeros), equal ends, beyond the ends, far away,
+    /// special values.
+    fn segment(rng: &mut Rng, radius: f64, length: f64) -> (V3, V3) {
+        let zr = if length > 1.0 {
+            10.0 * radius
+        } else {
+            0.9 * length
+        };
+        let z = |rng: &mut Rng| rng.range(-zr, zr);
+        let rho = |rng: &mut Rng| radius * rng.range(1.0, 8.0);
+        let phi = |rng: &mut Rng| rng.range(-std::f64::consts::PI, std::f64::consts::PI);
+        match rng.next() % 16 {
+            // Parallel to the axis.
+            0 => {
+                let p1 = polar(rho(rng), phi(rng), z(rng));
+                (p1, V3::new(p1.x, p1.y, z(rng)))
+            }
+            // An end inside the radius (or on it).
+            1 => {
+                let inside = polar(radius * rng.range(0.0, 1.0), phi(rng), z(rng));
+                let other = polar(rho(rng), phi(rng), z(rng));
+                if rng.next() % 2 == 0 {
+                    (inside, other)
+                } else {
+                    (other, inside)
+                }
+            }
+            // Nearly opposite: the segment passes close to the axis.
+            2 => {
+                let p1 = polar(rho(rng), phi(rng), z(rng));
+                let e = radius * rng.range(-1.5, 1.5);
+                let a = phi(rng);
+                let p2 = V3::new(-p1.x + e * a.cos(), -p1.y + e * a.sin(), z(rng));
+                (p1, p2)
+            }
+            // Dyadic grid: exact zeros, signed zeros, symmetric positions.
+            3 | 4 => {
+                let g = [
+                    -4.0, -3.0, -2.0, -1.5, -1.0, -0.5, -0.0, 0.0, 0.5, 1.0, 1.5, 2.0, 3.0,
+                ];
+                let s = radius;
+                let zs = if length > 1.0 { s } else { 0.25 * length };
+                let mut c = || rng.pick(&g);
+                let p1 = V3::new(c() * s, c() * s, c() * zs);
+                let p2 = V3::new(c() * s, c() * s, c() * zs);
+                (p1, p2)
+            }
+            // Equal ends.
+            5 => {
+                let p = polar(rho(rng), phi(rng), z(rng));
+                (p, p)
+            }
+            // Beyond the ends (one or both).
+            6 if length <= 1.0 => {
+                let h = 0.5 * length;
+                let beyond = |rng: &mut Rng| {
+                    let s = if rng.next() % 2 == 0 { 1.0 } else { -1.0 };
+                    s * rng.range(h, h + 4.0 * radius)
+                };
+                let p1 = polar(rho(rng), phi(rng), beyond(rng));
+                let z2 = if rng.next() % 2 == 0 {
+                    beyond(rng)
+                } else {
+                    z(rng)
+                };
+                (p1, polar(rho(rng), phi(rng), z2))
+            }
+            // Grazing: the segment's distance to the axis close to the radius.
+            7 => {
+                let a = phi(rng);
+                let d = radius * (1.0 + rng.range(-1e-3, 1e-3));
+                let n = V3::new(a.cos(), a.sin(), 0.0);
+                let t = V3::new(-a.sin(), a.cos(), rng.range(-0.5, 0.5));
+                let (s1, s2) = (radius * rng.range(1.0, 6.0), radius * rng.range(1.0, 6.0));
+                (d * n - s1 * t, d * n + s2 * t)
+            }
+            // Far away and steep.
+            8 => {
+                let p1 = polar(radius * rng.range(8.0, 40.0), phi(rng), z(rng));
+                let p2 = polar(radius * rng.range(8.0, 40.0), phi(rng), z(rng));
+                (p1, p2)
+            }
+            // A coordinate replaced by a special value (OpenSim never sees these, but the
+            // transcription must treat them alike).
+            9 => {
+                let specials = [
+                    f64::NAN,
+                    f64::INFINITY,
+                    -f64::INFINITY,
+                    1e300,
+                    -1e300,
+                    1e-300,
+                ];
+                let mut p = [
+                    polar(rho(rng), phi(rng), z(rng)),
+                    polar(rho(rng), phi(rng), z(rng)),
+                ];
+                let k = (rng.next() % 6) as usize;
+                p[k / 3][k % 3] = rng.pick(&specials);
+                (p[0], p[1])
+            }
+            // General positions.
+            _ => (
+                polar(rho(rng), phi(rng), z(rng)),
+                polar(rho(rng), phi(rng), z(rng)),
+            ),
+        }
+    }
+
+    /// The digest of every output bit of `wrap_line` over the sweep.
+    fn sweep_digest(segments: usize) -> (u64, [usize; 4], usize) {
+        let mut rng = Rng(0x5eed_cafe_f00d_0001);
+        let mut h = Fnv(0xcbf2_9ce4_8422_2325);
+        let mut codes = [0usize; 4];
+        let mut adjusted = 0;
+        let radii = [0.004, 0.015, 0.032, 0.05, 0.12];
+        let lengths = [0.01, 0.08, 0.3, 1.0, 10000.0];
+        let quadrants = [(0, 0), (1, 0), (-1, 0), (1, 1), (-1, 1), (1, 2), (-1, 2)];
+        for _ in 0..segments {
+            let radius = rng.pick(&radii);
+            let length = rng.pick(&lengths);
+            let (sign, axis) = rng.pick(&quadrants);
+            let (p1, p2) = segment(&mut rng, radius, length);
+            let mut unadjusted = None;
+            for adjust in [false, true] {
+                for display in [false, true] {
+                    let helix = Helix::Sampled { adjust, display };
+                    let w = wrap_line(radius, length, sign, axis, &p1, &p2, helix);
+                    if display {
+                        match &unadjusted {
+                            None => unadjusted = Some(w.clone()),
+                            Some(u) if bits(&u.r1) != bits(&w.r1) || bits(&u.r2) != bits(&w.r2) => {
+                                adjusted += 1
+                            }
+                            _ => {}
+                        }
+                    }
+                    codes[w.code as usize] += 1;
+                    h.word(w.code as u64);
+                    h.word(w.flag as u64);
+                    h.v3(&w.r1);
+                    h.v3(&w.r2);
+                    h.word(w.length.to_bits());
+                    h.word(w.points.len() as u64);
+                    for q in &w.points {
+                        h.v3(q);
+                    }
+                }
+            }
+        }
+        (h.0, codes, adjusted)
+    }
+
+    /// Every output bit of `wrap_line` (action, flag, r1, r2, length, every surface point) over
+    /// 200 000 pseudo-random segments, each in the four helix modes, folded into one FNV-1a
+    /// digest. The expected value was recorded from the straightforward transcription of
+    /// OpenSim's code; the specialised hot path must reproduce it bit for bit.
+    #[test]
+    fn bit_identical_sweep() {
+        let (digest, codes, adjusted) = sweep_digest(200_000);
+        println!(
+            "wrap_line sweep: digest {digest:#018x}; actions (none, inside radius, wrapped, \
+             mandatory) {codes:?}; segments whose tangent points the adjustment moved {adjusted}"
+        );
+        assert_eq!(digest, EXPECTED_DIGEST, "{digest:#018x}");
+    }
+
+    const EXPECTED_DIGEST: u64 = 0x7f79_1ef8_025c_7cb2;
 }
