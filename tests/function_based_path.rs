@@ -708,3 +708,63 @@ fn unsupported_or_invalid_function_based_paths_are_refused() {
     }
     println!("{} refusals checked", cases.len());
 }
+
+/// `evaluate` reports a FunctionBasedPath's moment arms as OpenSim's `computeMomentArm` does:
+/// the path's own functions, couplers ignored (0 on a coupled coordinate the path does not
+/// list; a GeometryPath's moment arm would follow the coupling vector instead).
+#[test]
+fn evaluate_reports_function_based_moment_arms_as_opensim() {
+    use gaitdecomp::commands::evaluate::{run, EvaluateArgs};
+    use gaitdecomp::io::storage::AngleUnit;
+    let o = oracle();
+    let model = o["models"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|m| m["file"].as_str().unwrap().ends_with("coupled.osim"))
+        .unwrap();
+    let names: Vec<&str> = model["coordinates"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c.as_str().unwrap())
+        .collect();
+    let states = model["states"].as_array().unwrap();
+    let mut sto = format!(
+        "states\nversion=1\nnRows={}\nnColumns={}\ninDegrees=no\nendheader\ntime\t{}\n",
+        states.len(),
+        names.len() + 1,
+        names.join("\t")
+    );
+    for (i, s) in states.iter().enumerate() {
+        let q: Vec<String> = floats(&s["q"]).iter().map(|x| format!("{x:e}")).collect();
+        sto += &format!("{}\t{}\n", i as f64 * 0.01, q.join("\t"));
+    }
+    let file = std::env::temp_dir().join(format!("gaitdecomp_fbp_{}.sto", std::process::id()));
+    std::fs::write(&file, sto).unwrap();
+    let (doc, _) = run(&EvaluateArgs {
+        model: Path::new(env!("CARGO_MANIFEST_DIR")).join(model["file"].as_str().unwrap()),
+        kinematics: file.clone(),
+        speeds: None,
+        accelerations: None,
+        actuators: None,
+        times: vec![],
+        angles: Some(AngleUnit::Radians),
+    })
+    .unwrap();
+    let _ = std::fs::remove_file(&file);
+    let mut worst: f64 = 0.0;
+    for (frame, state) in doc["frames"].as_array().unwrap().iter().zip(states) {
+        for (path, reference) in state["paths"].as_object().unwrap() {
+            for (k, name) in names.iter().enumerate() {
+                let ours = frame["muscles"][path]["moment_arm_m"][*name]
+                    .as_f64()
+                    .unwrap_or(0.0);
+                let theirs = floats(&reference["moment_arms"])[k];
+                worst = worst.max((ours - theirs).abs());
+            }
+        }
+    }
+    println!("evaluate, function-based moment arms on a coupled model: worst {worst:.1e} m");
+    assert!(worst < 1e-15, "{worst}");
+}

@@ -283,7 +283,14 @@ impl<'m> Evaluator<'m> {
                 &mut self.scratch,
                 Some(&mut self.gen_force),
             );
-            coupling.moment_arms(&self.gen_force, &mut self.moment_arm);
+            // OpenSim's moment arm: a GeometryPath's comes from MomentArmSolver (along the
+            // coupling vector); a FunctionBasedPath's is its own function of the coordinates,
+            // couplers ignored (0 on a coupled coordinate it does not list).
+            if path.function_based.is_some() {
+                self.moment_arm.copy_from_slice(&self.gen_force);
+            } else {
+                coupling.moment_arms(&self.gen_force, &mut self.moment_arm);
+            }
             let listed = |values: &[f64]| {
                 let mut map = Map::new();
                 for (c, g) in m.coordinates.iter().zip(values) {
