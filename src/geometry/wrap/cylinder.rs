@@ -485,7 +485,15 @@ mod tests {
     }
 
     /// FNV-1a over the bytes of 64-bit words.
-    struct Fnv(u64);
+    struct Fnv(u64, Coverage);
+    /// How many output numbers were NaN, infinite, −0 and +0.
+    #[derive(Debug, Default)]
+    struct Coverage {
+        nan: usize,
+        infinite: usize,
+        negative_zero: usize,
+        positive_zero: usize,
+    }
     impl Fnv {
         fn word(&mut self, w: u64) {
             for byte in w.to_le_bytes() {
@@ -493,15 +501,33 @@ mod tests {
                 self.0 = self.0.wrapping_mul(0x0000_0100_0000_01b3);
             }
         }
+        /// The bits of a float; every NaN as one pattern (IEEE 754 and Rust leave the sign and
+        /// payload of a NaN result unspecified, and the compiler may commute the operands of
+        /// an addition or multiplication, which picks the payload that propagates).
+        fn f(&mut self, x: f64) {
+            let c = &mut self.1;
+            match x {
+                _ if x.is_nan() => c.nan += 1,
+                _ if x.is_infinite() => c.infinite += 1,
+                0.0 if x.is_sign_negative() => c.negative_zero += 1,
+                0.0 => c.positive_zero += 1,
+                _ => {}
+            }
+            self.word(if x.is_nan() {
+                0x7ff8_0000_0000_0000
+            } else {
+                x.to_bits()
+            });
+        }
         fn v3(&mut self, v: &V3) {
-            self.word(v.x.to_bits());
-            self.word(v.y.to_bits());
-            self.word(v.z.to_bits());
+            self.f(v.x);
+            self.f(v.y);
+            self.f(v.z);
         }
     }
 
     fn bits(v: &V3) -> [u64; 3] {
-        [v.x.to_bits(), v.y.to_bits(), v.z.to_bits()]
+        [v.x, v.y, v.z].map(|x| if x.is_nan() { u64::MAX } else { x.to_bits() })
     }
 
     /// A point at distance `rho` from the axis, at angle `phi`, height `z`.
@@ -621,9 +647,9 @@ mod tests {
     }
 
     /// The digest of every output bit of `wrap_line` over the sweep.
-    fn sweep_digest(segments: usize) -> (u64, [usize; 4], usize) {
+    fn sweep_digest(segments: usize) -> (u64, [usize; 4], usize, Coverage) {
         let mut rng = Rng(0x5eed_cafe_f00d_0001);
-        let mut h = Fnv(0xcbf2_9ce4_8422_2325);
+        let mut h = Fnv(0xcbf2_9ce4_8422_2325, Coverage::default());
         let mut codes = [0usize; 4];
         let mut adjusted = 0;
         let radii = [0.004, 0.015, 0.032, 0.05, 0.12];
@@ -653,7 +679,7 @@ mod tests {
                     h.word(w.flag as u64);
                     h.v3(&w.r1);
                     h.v3(&w.r2);
-                    h.word(w.length.to_bits());
+                    h.f(w.length);
                     h.word(w.points.len() as u64);
                     for q in &w.points {
                         h.v3(q);
@@ -661,22 +687,23 @@ mod tests {
                 }
             }
         }
-        (h.0, codes, adjusted)
+        (h.0, codes, adjusted, h.1)
     }
 
-    /// Every output bit of `wrap_line` (action, flag, r1, r2, length, every surface point) over
-    /// 200 000 pseudo-random segments, each in the four helix modes, folded into one FNV-1a
-    /// digest. The expected value was recorded from the straightforward transcription of
+    /// Every output bit of `wrap_line` (action, flag, r1, r2, length, every surface point; NaN
+    /// as NaN) over 200 000 pseudo-random segments, each in the four helix modes, folded into
+    /// one FNV-1a digest. The expected value was recorded from the straightforward transcription of
     /// OpenSim's code; the specialised hot path must reproduce it bit for bit.
     #[test]
     fn bit_identical_sweep() {
-        let (digest, codes, adjusted) = sweep_digest(200_000);
+        let (digest, codes, adjusted, coverage) = sweep_digest(200_000);
         println!(
             "wrap_line sweep: digest {digest:#018x}; actions (none, inside radius, wrapped, \
-             mandatory) {codes:?}; segments whose tangent points the adjustment moved {adjusted}"
+             mandatory) {codes:?}; segments whose tangent points the adjustment moved \
+             {adjusted}; output numbers {coverage:?}"
         );
         assert_eq!(digest, EXPECTED_DIGEST, "{digest:#018x}");
     }
 
-    const EXPECTED_DIGEST: u64 = 0x7f79_1ef8_025c_7cb2;
+    const EXPECTED_DIGEST: u64 = 0x3b30_50d1_b055_60b2;
 }
