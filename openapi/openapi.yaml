@@ -18,7 +18,11 @@ info:
     realm="gaitdecomp", error="invalid_token"`. JSON bodies (and the multipart `options` part) are
     I-JSON (RFC 7493): an object with a key twice is refused (422 `duplicate-key`, the object's pointer
     and the key named), not read as its last value. A request with Content-Type, Content-Length,
-    Authorization or X-Request-Id twice is refused (400 `invalid-header`). Input echoed in a problem (an
+    Authorization or X-Request-Id twice is refused (400 `invalid-header`), as is any query string (400
+    `invalid-query`: no route reads query parameters, options go in the body). Bodies are read as they
+    are, in UTF-8: a Content-Encoding other than identity, or a charset other than utf-8 or us-ascii, is
+    415 `unsupported-media-type` (and so is a part's Content-Transfer-Encoding other than 7bit, 8bit or
+    binary). Input echoed in a problem (an
     id, a name, a key) is cut to its first 200 characters, "…" and its length.
 servers:
   - url: http://127.0.0.1:8080
@@ -539,6 +543,7 @@ components:
       description: |
         RFC 9457 problem. Kinds (type = urn:gaitdecomp:problem:<kind>): invalid-json (400), invalid-multipart (400),
         invalid-header (400: Content-Type, Content-Length, Authorization or X-Request-Id given twice),
+        invalid-query (400: a query string),
         invalid-field (422: wrong type, missing or unknown field), duplicate-key (422: a key twice in one
         object, pointer to the object), invalid-model-reference, unknown-coordinate,
         unknown-body, missing-input, bad-interval, bad-option, invalid-encoding (422), the library's kinds (422):
@@ -546,7 +551,7 @@ components:
         missing-coordinate, missing-actuator, unknown-actuator, unknown-contact-body, time-out-of-range,
         time-grids-do-not-overlap, event-not-found, invalid-groups, bad-filter, too-few-frames,
         irregular-sampling, ...; unknown-model and not-found (404),
-        method-not-allowed (405), unsupported-media-type (415, of the body or of a part: part named), body-too-large and limit-exceeded (413),
+        method-not-allowed (405), unsupported-media-type (415: a Content-Type, charset or encoding not accepted, of the body or of a part: part named), body-too-large and limit-exceeded (413),
         unauthorized (401: no API key), invalid-token (401: a key that is not accepted), overloaded and shutting-down (503), deadline-exceeded (504),
         internal-error (500).
       required: [type, title, status, detail, instance, request_id]

@@ -187,6 +187,23 @@ fn typed(types: &[(&str, Option<&'static str>)]) -> Body {
     Body::Typed(typed_parts(types))
 }
 
+/// The same for an induced acceleration analysis (options without `side`).
+fn typed_iaa(types: &[(&str, Option<&'static str>)]) -> Body {
+    let mut p = typed_parts(types);
+    p[0].1 = json!({"model_id": "gaitdecomp-default-23dof"})
+        .to_string()
+        .into_bytes();
+    Body::Typed(p)
+}
+
+/// A hand-written multipart body with one part (to send part headers reqwest does not).
+fn raw_part(head: &str, text: &str) -> Body {
+    Body::Raw(
+        "multipart/form-data; boundary=XyZ",
+        format!("--XyZ\r\n{head}\r\n\r\n{text}\r\n--XyZ--\r\n").into_bytes(),
+    )
+}
+
 fn set_part(p: &mut [(&'static str, String)], name: &str, text: String) {
     for x in p.iter_mut() {
         if x.0 == name {
@@ -353,13 +370,20 @@ fn cases() -> Vec<Case> {
         c("inspect: duplicate key", INSPECT, Body::Raw("application/json", br#"{"osim": "<a/>", "osim": "<b/>"}"#.to_vec()), 422, "duplicate-key", Some("/")).says(&["osim", "twice"]),
         // the options part is JSON, the files text
         c("multipart: options as XML", IP, typed(&[("options", Some("application/xml"))]), 415, "unsupported-media-type", Some("options")).says(&["options", "application/xml"]),
-        c("multipart: options as PNG", IAA, typed(&[("options", Some("image/png"))]), 415, "unsupported-media-type", Some("options")).says(&["options", "image/png"]),
+        c("multipart: options as PNG", IAA, typed_iaa(&[("options", Some("image/png"))]), 415, "unsupported-media-type", Some("options")).says(&["options", "image/png"]),
         c("multipart: kinematics as PNG", IP, typed(&[("kinematics", Some("image/png"))]), 415, "unsupported-media-type", Some("kinematics")).says(&["kinematics", "image/png"]),
-        c("multipart: grf as a zip", IAA, typed(&[("grf", Some("application/zip"))]), 415, "unsupported-media-type", Some("grf")).says(&["grf", "application/zip"]),
+        c("multipart: grf as a zip", IAA, typed_iaa(&[("grf", Some("application/zip"))]), 415, "unsupported-media-type", Some("grf")).says(&["grf", "application/zip"]),
         c("multipart: part in Latin-1", IP, typed(&[("kinematics", Some("text/plain; charset=iso-8859-1"))]), 415, "unsupported-media-type", Some("kinematics")).says(&["kinematics", "iso-8859-1"]),
         c("multipart: part not UTF-8", IP, Body::Typed({ let mut p = typed_parts(&[]); p[1].1.extend_from_slice(&[0xff, 0xfe]); p }), 400, "invalid-multipart", Some("kinematics")).says(&["kinematics", "UTF-8"]),
         c("two Content-Type headers", IP, Body::Headers(vec![("content-type", "application/json"), ("content-type", "multipart/form-data; boundary=x")], base().to_string().into_bytes()), 400, "invalid-header", None).says(&["Content-Type", "twice"]),
         c("two Content-Type headers on inspect", INSPECT, Body::Headers(vec![("content-type", "application/json"), ("content-type", "application/json")], br#"{"osim": "<a/>"}"#.to_vec()), 400, "invalid-header", None).says(&["Content-Type", "twice"]),
+        // siblings: what else would be read as something it is not
+        c("multipart: part in base64", IP, raw_part("Content-Disposition: form-data; name=\"kinematics\"\r\nContent-Transfer-Encoding: base64", "dGltZQ=="), 415, "unsupported-media-type", Some("kinematics")).says(&["kinematics", "base64"]),
+        c("gzip body", IP, Body::Headers(vec![("content-type", "application/json"), ("content-encoding", "gzip")], vec![0x1f, 0x8b, 8, 0]), 415, "unsupported-media-type", None).says(&["Content-Encoding", "gzip"]),
+        c("JSON in Latin-1", IP, Body::Raw("application/json; charset=iso-8859-1", base().to_string().into_bytes()), 415, "unsupported-media-type", None).says(&["iso-8859-1"]),
+        c("inspect: XML in UTF-16", INSPECT, Body::Raw("application/xml; charset=utf-16", b"<a/>".to_vec()), 415, "unsupported-media-type", None).says(&["utf-16"]),
+        c("options in the query string", "/v1/induced-positions?stride=2", Body::Json(base()), 400, "invalid-query", None).says(&["stride=2", "ignored"]),
+        Case { method: "GET", ..c("query on a GET route", "/v1/models?id=x", Body::Raw("", vec![]), 400, "invalid-query", None).says(&["id=x"]) },
         // input echoed in a problem is cut to an excerpt that says how long it was
         c("model id of 1.9 MB", IP, with(|v| v["model"] = json!({"id": "m".repeat(1_900_000)})), 404, "unknown-model", Some("/model/id")).says(&["mmm…", "1900000 characters"]).short(),
         c("coordinate name of 1 MB", IP, with(|v| v["kinematics"]["coordinates"]["k".repeat(1 << 20)] = json!([0.0, 0.0, 0.0, 0.0])), 422, "unknown-coordinate", Some("/kinematics/coordinates/kkk")).says(&["kkk…", "1048576 characters"]).short(),

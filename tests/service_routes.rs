@@ -316,7 +316,7 @@ fn api_keys_401_403_and_open_probes() {
     };
     let bare = Some("Bearer realm=\"gaitdecomp\"".to_string());
     let invalid = Some("Bearer realm=\"gaitdecomp\", error=\"invalid_token\"".to_string());
-    let cases: Vec<(&str, Option<&str>, u16, &str, &Option<String>)> = vec![
+    let cases = [
         ("no Authorization", None, 401, "unauthorized", &bare),
         (
             "another scheme",

@@ -309,7 +309,7 @@ fn branch_holds(branch: &Value, v: &Value) -> bool {
     let has = |k: &Value| v.get(k.as_str().unwrap()).is_some();
     let required = branch["required"]
         .as_array()
-        .map_or(true, |r| r.iter().all(has));
+        .is_none_or(|r| r.iter().all(has));
     let excluded = branch["not"]["required"]
         .as_array()
         .is_some_and(|r| r.iter().all(has));

@@ -184,8 +184,10 @@ async fn auth(State(state): State<Arc<AppState>>, req: Request, next: Next) -> R
     }
 }
 
-/// Headers that mean one thing: given twice, which one is meant is ambiguous (a proxy and the
-/// service may each read another), so the request is refused (400), on every route.
+/// The rules every request follows, whatever its route (one place): headers that mean one thing
+/// are given at most once (given twice, which one is meant is ambiguous: a proxy and the service
+/// may each read another; 400), the body is not compressed (415), there is no query string
+/// (400: no route reads one, so its options would be ignored).
 const SINGLE_HEADERS: &[(header::HeaderName, &str)] = &[
     (header::CONTENT_TYPE, "Content-Type"),
     (header::CONTENT_LENGTH, "Content-Length"),
@@ -204,6 +206,22 @@ async fn single_headers(req: Request, next: Next) -> Response {
         return ApiError::InvalidHeader {
             name: "X-Request-Id",
             count,
+        }
+        .into_response();
+    }
+    // A compressed body would be parsed as it is, and refused as broken JSON or multipart.
+    for v in req.headers().get_all(header::CONTENT_ENCODING) {
+        let v = String::from_utf8_lossy(v.as_bytes()).to_string();
+        if v.split(',')
+            .any(|c| !c.trim().eq_ignore_ascii_case("identity"))
+        {
+            return ApiError::UnsupportedEncoding { got: v, part: None }.into_response();
+        }
+    }
+    // Options in a query string would be silently ignored (no route reads one).
+    if let Some(q) = req.uri().query().filter(|q| !q.is_empty()) {
+        return ApiError::QueryNotAccepted {
+            query: q.to_string(),
         }
         .into_response();
     }

@@ -65,6 +65,12 @@ pub enum ApiError {
         accepted: &'static str,
         part: Option<String>,
     },
+    /// A Content-Encoding (of the body) or Content-Transfer-Encoding (of a part) other than
+    /// identity (415 `unsupported-media-type`, RFC 9110 §15.5.16).
+    UnsupportedEncoding { got: String, part: Option<String> },
+    /// A query string: no route takes one, and options in it would be ignored (400
+    /// `invalid-query`).
+    QueryNotAccepted { query: String },
     /// A header that must be given at most once is repeated (400 `invalid-header`).
     InvalidHeader { name: &'static str, count: usize },
     /// Body above the limit (413 `body-too-large`).
@@ -139,7 +145,10 @@ impl ApiError {
             ApiError::UnknownModel { .. } => "unknown-model".into(),
             ApiError::NotFound { .. } => "not-found".into(),
             ApiError::MethodNotAllowed { .. } => "method-not-allowed".into(),
-            ApiError::UnsupportedMediaType { .. } => "unsupported-media-type".into(),
+            ApiError::UnsupportedMediaType { .. } | ApiError::UnsupportedEncoding { .. } => {
+                "unsupported-media-type".into()
+            }
+            ApiError::QueryNotAccepted { .. } => "invalid-query".into(),
             ApiError::BodyTooLarge { .. } => "body-too-large".into(),
             ApiError::LimitExceeded { .. } => "limit-exceeded".into(),
             ApiError::InvalidMultipart { .. } => "invalid-multipart".into(),
@@ -158,13 +167,16 @@ impl ApiError {
         match self {
             ApiError::InvalidJson { .. }
             | ApiError::InvalidMultipart { .. }
-            | ApiError::InvalidHeader { .. } => StatusCode::BAD_REQUEST,
+            | ApiError::InvalidHeader { .. }
+            | ApiError::QueryNotAccepted { .. } => StatusCode::BAD_REQUEST,
             ApiError::InvalidField { .. } | ApiError::Invalid { .. } | ApiError::Library { .. } => {
                 StatusCode::UNPROCESSABLE_ENTITY
             }
             ApiError::UnknownModel { .. } | ApiError::NotFound { .. } => StatusCode::NOT_FOUND,
             ApiError::MethodNotAllowed { .. } => StatusCode::METHOD_NOT_ALLOWED,
-            ApiError::UnsupportedMediaType { .. } => StatusCode::UNSUPPORTED_MEDIA_TYPE,
+            ApiError::UnsupportedMediaType { .. } | ApiError::UnsupportedEncoding { .. } => {
+                StatusCode::UNSUPPORTED_MEDIA_TYPE
+            }
             ApiError::BodyTooLarge { .. } | ApiError::LimitExceeded { .. } => {
                 StatusCode::PAYLOAD_TOO_LARGE
             }
@@ -183,7 +195,10 @@ impl ApiError {
             ApiError::UnknownModel { .. } => "Unknown model id".into(),
             ApiError::NotFound { .. } => "No such route".into(),
             ApiError::MethodNotAllowed { .. } => "Method not allowed on this route".into(),
-            ApiError::UnsupportedMediaType { .. } => "Unsupported Content-Type".into(),
+            ApiError::UnsupportedMediaType { .. } | ApiError::UnsupportedEncoding { .. } => {
+                "Unsupported media type or encoding".into()
+            }
+            ApiError::QueryNotAccepted { .. } => "The route takes no query parameters".into(),
             ApiError::BodyTooLarge { .. } => "Request body too large".into(),
             ApiError::LimitExceeded { .. } => "A size limit of the service is exceeded".into(),
             ApiError::InvalidMultipart { .. } => "Malformed multipart/form-data body".into(),
@@ -273,6 +288,25 @@ impl ApiError {
                     }
                     None => format!("Content-Type '{got}' is not accepted here"),
                 }
+            }
+            ApiError::UnsupportedEncoding { got, part } => match part {
+                Some(name) => {
+                    loc.part = Some(name.clone());
+                    hint = Some("send the part's bytes as they are (multipart/form-data is 8-bit clean, RFC 7578 §4.7)".into());
+                    format!(
+                        "part '{name}' has Content-Transfer-Encoding '{got}', which is not decoded"
+                    )
+                }
+                None => {
+                    hint = Some(
+                        "send the body uncompressed, with no Content-Encoding (or identity)".into(),
+                    );
+                    format!("Content-Encoding '{got}' is not decoded by the service")
+                }
+            },
+            ApiError::QueryNotAccepted { query } => {
+                hint = Some("send the options in the body (the JSON request, or the multipart options part)".into());
+                format!("the query '?{query}' would be ignored: no route reads query parameters")
             }
             ApiError::InvalidHeader { name, count } => {
                 hint = Some(

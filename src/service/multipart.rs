@@ -43,10 +43,31 @@ pub const OPTIONS_MEDIA_TYPES: &[&str] = &["application/json", "text/plain"];
 pub const FILE_MEDIA_TYPES: &[&str] = &["text/*", "application/xml", "application/octet-stream"];
 
 /// Refuses a part whose Content-Type is not one of its kind's (415, the part named).
+/// Whether a Content-Type's `charset` parameter, if any, is UTF-8 (or US-ASCII, its subset): the
+/// service reads every body and part as UTF-8.
+pub fn charset_is_utf8(content_type: &str) -> bool {
+    content_type
+        .split(';')
+        .skip(1)
+        .all(|param| match param.split_once('=') {
+            Some((k, v)) if k.trim().eq_ignore_ascii_case("charset") => {
+                let v = v.trim().trim_matches('"');
+                ["utf-8", "utf8", "us-ascii"]
+                    .iter()
+                    .any(|c| v.eq_ignore_ascii_case(c))
+            }
+            _ => true,
+        })
+}
+
 fn check_part_type(name: &str, ct: Option<String>) -> Result<(), ApiError> {
     let Some(full) = ct else { return Ok(()) };
-    let mut fields = full.split(';');
-    let essence = fields.next().unwrap_or("").trim().to_ascii_lowercase();
+    let essence = full
+        .split(';')
+        .next()
+        .unwrap_or("")
+        .trim()
+        .to_ascii_lowercase();
     let (ok, accepted) = if name == "options" {
         (
             OPTIONS_MEDIA_TYPES.contains(&essence.as_str()),
@@ -58,16 +79,7 @@ fn check_part_type(name: &str, ct: Option<String>) -> Result<(), ApiError> {
             "text/plain (any text/*, application/xml, application/octet-stream, or none) for a file part: the file as UTF-8 text",
         )
     };
-    let charset_ok = fields.all(|param| match param.split_once('=') {
-        Some((k, v)) if k.trim().eq_ignore_ascii_case("charset") => {
-            let v = v.trim().trim_matches('"');
-            ["utf-8", "utf8", "us-ascii"]
-                .iter()
-                .any(|c| v.eq_ignore_ascii_case(c))
-        }
-        _ => true,
-    });
-    if ok && charset_ok {
+    if ok && charset_is_utf8(&full) {
         return Ok(());
     }
     Err(ApiError::UnsupportedMediaType {
@@ -164,6 +176,18 @@ pub async fn read_parts(headers: &HeaderMap, body: axum::body::Bytes) -> Result<
                 .with_hint("send each part at most once"));
         }
         check_part_type(&name, field.content_type().map(|m| m.to_string()))?;
+        if let Some(cte) = field.headers().get("content-transfer-encoding") {
+            let cte = String::from_utf8_lossy(cte.as_bytes()).trim().to_string();
+            if !["7bit", "8bit", "binary"]
+                .iter()
+                .any(|c| cte.eq_ignore_ascii_case(c))
+            {
+                return Err(ApiError::UnsupportedEncoding {
+                    got: cte,
+                    part: Some(name),
+                });
+            }
+        }
         let data = field
             .bytes()
             .await

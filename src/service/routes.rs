@@ -16,7 +16,7 @@ use crate::commands::iaa::{problem_for_rows, report, run_problem_parallel, selec
 use crate::service::app::AppState;
 use crate::service::error::{parse_json, ApiError, Location};
 use crate::service::models::{describe, summary};
-use crate::service::multipart::{read_parts, Parts};
+use crate::service::multipart::{charset_is_utf8, read_parts, Parts};
 use crate::service::pool::PoolError;
 use crate::service::request::{
     locate, parse_inline_at, IaaJob, IaaRequest, InspectRequest, PositionsJob, PositionsRequest,
@@ -37,12 +37,16 @@ fn json_value(v: &Value) -> Response {
     json_bytes(StatusCode::OK, serde_json::to_vec(v).unwrap_or_default())
 }
 
-/// The body's media type (without parameters), lower case.
+/// The body's media type (without parameters), lower case; the whole Content-Type when its
+/// charset is not UTF-8 (every body is read as UTF-8), so that it matches no accepted type.
 fn media_type(headers: &HeaderMap) -> String {
     headers
         .get(header::CONTENT_TYPE)
         .and_then(|v| v.to_str().ok())
         .map(|v| {
+            if !charset_is_utf8(v) {
+                return v.trim().to_string();
+            }
             v.split(';')
                 .next()
                 .unwrap_or("")
