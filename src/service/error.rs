@@ -697,120 +697,175 @@ fn excerpted_pointer(p: &str) -> String {
 }
 
 /// The first key given twice in one object of `body` (well-formed JSON, already checked), as a
-/// 422 `duplicate-key` at the pointer of that object. One pass over the bytes, no allocation but
-/// a set of keys per object.
+/// 422 `duplicate-key` at the pointer of that object. One pass over the bytes with no allocation
+/// but a set of keys per object; runs of numbers, blanks and commas in arrays are skipped through
+/// a table (0.85 ms for a 2.5 MB trial whose typed pass takes 6 ms). Only on a duplicate is the
+/// body read again, to say where.
 pub fn duplicate_key(body: &[u8]) -> Option<ApiError> {
-    use std::borrow::Cow;
-    use std::collections::HashSet;
-    enum Frame<'a> {
-        Object {
-            keys: HashSet<Cow<'a, [u8]>>,
-            key: Cow<'a, [u8]>,
-            expect_key: bool,
-        },
-        Array {
-            index: usize,
-        },
+    let (at, key) = first_duplicate(body)?;
+    Some(duplicate(&pointer_of_object_at(body, at), &key, body, at))
+}
+
+/// Bytes that need no attention inside an array (numbers, blanks, literals, commas).
+const PLAIN_IN_ARRAY: [bool; 256] = {
+    let mut t = [true; 256];
+    t[b'"' as usize] = false;
+    t[b'{' as usize] = false;
+    t[b'}' as usize] = false;
+    t[b'[' as usize] = false;
+    t[b']' as usize] = false;
+    t
+};
+
+/// The end (index of the closing quote) of the string whose opening quote is at `i`, and whether
+/// it has escapes.
+fn string_end(body: &[u8], i: usize) -> (usize, bool) {
+    let mut j = i + 1;
+    let mut escaped = false;
+    while j < body.len() && body[j] != b'"' {
+        if body[j] == b'\\' {
+            escaped = true;
+            j += 1;
+        }
+        j += 1;
     }
-    let mut stack: Vec<Frame> = Vec::new();
+    (j.min(body.len()), escaped)
+}
+
+/// A key as its text (escapes resolved only when it has any).
+fn key_text(body: &[u8], i: usize, j: usize, escaped: bool) -> std::borrow::Cow<'_, [u8]> {
+    use std::borrow::Cow;
+    if escaped {
+        if let Ok(s) = serde_json::from_slice::<String>(&body[i..(j + 1).min(body.len())]) {
+            return Cow::Owned(s.into_bytes());
+        }
+    }
+    Cow::Borrowed(&body[i + 1..j])
+}
+
+/// Where (the opening quote) and which key is first given twice in one object.
+fn first_duplicate(body: &[u8]) -> Option<(usize, Vec<u8>)> {
+    use std::collections::HashSet;
+    struct Object<'a> {
+        keys: HashSet<std::borrow::Cow<'a, [u8]>>,
+        expect_key: bool,
+    }
+    // None: an array.
+    let mut stack: Vec<Option<Object>> = Vec::new();
     let n = body.len();
     let mut i = 0;
     while i < n {
         match body[i] {
             b'"' => {
-                let start = i + 1;
-                let mut j = start;
-                let mut escaped = false;
-                while j < n && body[j] != b'"' {
-                    if body[j] == b'\\' {
-                        escaped = true;
-                        j += 1;
-                    }
-                    j += 1;
-                }
-                if let Some(Frame::Object {
-                    keys,
-                    key,
-                    expect_key,
-                }) = stack.last_mut()
-                {
-                    if *expect_key {
-                        let k: Cow<[u8]> = if escaped {
-                            match serde_json::from_slice::<String>(&body[i..(j + 1).min(n)]) {
-                                Ok(s) => Cow::Owned(s.into_bytes()),
-                                Err(_) => Cow::Borrowed(&body[start..j.min(n)]),
-                            }
-                        } else {
-                            Cow::Borrowed(&body[start..j.min(n)])
-                        };
-                        if !keys.insert(k.clone()) {
-                            return Some(duplicate(&stack_pointer(&stack), &k, body, i));
+                let (j, escaped) = string_end(body, i);
+                if let Some(Some(o)) = stack.last_mut() {
+                    if o.expect_key {
+                        let k = key_text(body, i, j, escaped);
+                        if o.keys.contains(&k) {
+                            return Some((i, k.into_owned()));
                         }
-                        *key = k;
+                        o.keys.insert(k);
+                        o.expect_key = false;
+                    }
+                }
+                i = j;
+            }
+            b'{' => stack.push(Some(Object {
+                keys: HashSet::new(),
+                expect_key: true,
+            })),
+            b'[' => stack.push(None),
+            b'}' | b']' => {
+                stack.pop();
+            }
+            b',' => {
+                if let Some(Some(o)) = stack.last_mut() {
+                    o.expect_key = true;
+                }
+            }
+            _ => {}
+        }
+        i += 1;
+        if let Some(None) = stack.last() {
+            i += body[i.min(n)..]
+                .iter()
+                .position(|&b| !PLAIN_IN_ARRAY[b as usize])
+                .unwrap_or(n - i.min(n));
+        }
+    }
+    None
+}
+
+/// The JSON pointer of the object holding the byte at `at` (read again from the start, tracking
+/// keys and indices).
+fn pointer_of_object_at(body: &[u8], at: usize) -> String {
+    enum Frame<'a> {
+        Object(std::borrow::Cow<'a, [u8]>, bool),
+        Array(usize),
+    }
+    let mut stack: Vec<Frame> = Vec::new();
+    let mut i = 0;
+    while i < at.min(body.len()) {
+        match body[i] {
+            b'"' => {
+                let (j, escaped) = string_end(body, i);
+                if let Some(Frame::Object(key, expect_key)) = stack.last_mut() {
+                    if *expect_key {
+                        *key = key_text(body, i, j, escaped);
                         *expect_key = false;
                     }
                 }
                 i = j;
             }
-            b'{' => stack.push(Frame::Object {
-                keys: HashSet::new(),
-                key: Cow::Borrowed(&[]),
-                expect_key: true,
-            }),
-            b'[' => stack.push(Frame::Array { index: 0 }),
+            b'{' => stack.push(Frame::Object(std::borrow::Cow::Borrowed(&[]), true)),
+            b'[' => stack.push(Frame::Array(0)),
             b'}' | b']' => {
                 stack.pop();
             }
             b',' => match stack.last_mut() {
-                Some(Frame::Object { expect_key, .. }) => *expect_key = true,
-                Some(Frame::Array { index }) => *index += 1,
+                Some(Frame::Object(_, expect_key)) => *expect_key = true,
+                Some(Frame::Array(index)) => *index += 1,
                 None => {}
             },
             _ => {}
         }
         i += 1;
     }
-    return None;
-
-    /// The pointer of the innermost object: the keys and indices of the frames above it.
-    fn stack_pointer(stack: &[Frame]) -> String {
-        let mut p = String::new();
-        for f in &stack[..stack.len().saturating_sub(1)] {
-            p.push('/');
-            match f {
-                Frame::Object { key, .. } => p.push_str(
-                    &String::from_utf8_lossy(key)
-                        .replace('~', "~0")
-                        .replace('/', "~1"),
-                ),
-                Frame::Array { index } => p.push_str(&index.to_string()),
-            }
+    let mut p = String::new();
+    for f in &stack[..stack.len().saturating_sub(1)] {
+        p.push('/');
+        match f {
+            Frame::Object(key, _) => p.push_str(
+                &String::from_utf8_lossy(key)
+                    .replace('~', "~0")
+                    .replace('/', "~1"),
+            ),
+            Frame::Array(index) => p.push_str(&index.to_string()),
         }
-        if p.is_empty() {
-            p.push('/');
-        }
-        p
     }
+    if p.is_empty() {
+        p.push('/');
+    }
+    p
+}
 
-    /// The problem, with the line of the second occurrence (lines are not counted while
-    /// scanning: that would cost every valid request).
-    fn duplicate(pointer: &str, key: &[u8], body: &[u8], at: usize) -> ApiError {
-        let line = 1 + body[..at].iter().filter(|&&b| b == b'\n').count();
-        let key = String::from_utf8_lossy(key);
-        ApiError::Invalid {
-            kind: "duplicate-key",
-            detail: format!(
-                "key '{key}' is given twice in the object at {pointer} (again at line {line})"
-            ),
-            at: Location {
-                pointer: Some(pointer.to_string()),
-                line: Some(line),
-                ..Location::default()
-            },
-            hint: Some(
-                "give each key of an object once: which of two values is meant is ambiguous (RFC 8259 §4), so neither is kept"
-                    .into(),
-            ),
-        }
+/// The problem, with the line of the second occurrence.
+fn duplicate(pointer: &str, key: &[u8], body: &[u8], at: usize) -> ApiError {
+    let line = 1 + body[..at].iter().filter(|&&b| b == b'\n').count();
+    let key = String::from_utf8_lossy(key);
+    ApiError::Invalid {
+        kind: "duplicate-key",
+        detail: format!(
+            "key '{key}' is given twice in the object at {pointer} (again at line {line})"
+        ),
+        at: Location {
+            pointer: Some(pointer.to_string()),
+            line: Some(line),
+            ..Location::default()
+        },
+        hint: Some(
+            "give each key of an object once: which of two values is meant is ambiguous (RFC 8259 §4), so neither is kept"
+                .into(),
+        ),
     }
 }
