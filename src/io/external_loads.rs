@@ -99,8 +99,14 @@ pub struct ColumnProblem {
     pub message: String,
 }
 
+/// Largest plausible ground reaction force (N) and torque (N·m): no real gait data reach it.
+pub const PLAUSIBLE_GRF_FORCE: f64 = 1e5;
+/// Largest plausible point of application (m from the ground origin).
+pub const PLAUSIBLE_GRF_POINT: f64 = 1e3;
+
 /// An error reading an ExternalLoads file or matching it with its data.
 #[derive(Debug, Clone, PartialEq)]
+
 pub enum ExternalLoadsError {
     /// The XML cannot be read, is malformed, or has unknown or invalid content.
     Xml {
@@ -298,8 +304,33 @@ fn text_of(el: roxmltree::Node, source: &str) -> Result<String, ExternalLoadsErr
         .to_string())
 }
 
+/// A `.sto`/`.mot` text: no markup before an `endheader` line (OpenSim's storage header).
+fn looks_like_storage(text: &str) -> bool {
+    let body = text.trim_start_matches('\u{feff}').trim_start();
+    if body.starts_with('<') {
+        return false;
+    }
+    body.lines()
+        .take(200)
+        .any(|l| l.trim().eq_ignore_ascii_case("endheader"))
+}
+
 fn parse_document(text: &str, source: &str) -> Result<ParsedXml, ExternalLoadsError> {
     let not_loads = "is this an ExternalLoads file (not a model or setup file)?";
+    if looks_like_storage(text) {
+        return Err(xml_error(
+            source,
+            Some(1),
+            None,
+            "this is a motion/storage file (.mot/.sto: a header ending in 'endheader', then \
+             columns), not an ExternalLoads .xml"
+                .to_string(),
+        )
+        .hinted(
+            "--external-loads (the service's external_loads) takes the ExternalLoads .xml that \
+             names this file in its <datafile> and says which columns act on which body",
+        ));
+    }
     let doc = roxmltree::Document::parse(text).map_err(|e| {
         xml_error(
             source,
@@ -713,6 +744,34 @@ impl ExternalLoads {
                 data_source: data.source.clone(),
                 problems,
             });
+        }
+        for c in &columns {
+            for (cols, bound, what) in [
+                (c.force, PLAUSIBLE_GRF_FORCE, "N (force)"),
+                (c.point, PLAUSIBLE_GRF_POINT, "m (point)"),
+                (c.torque, PLAUSIBLE_GRF_FORCE, "N·m (torque)"),
+            ] {
+                for k in cols.into_iter().flatten() {
+                    let col = data.column_at(k);
+                    if let Some(r) = col.iter().position(|v| !v.is_finite() || v.abs() > bound) {
+                        return Err(ExternalLoadsError::Data(
+                            StorageError::new(
+                                data.source.clone(),
+                                format!(
+                                    "at time {} s the value {:e} is physically absurd (plausible \
+                                     range |value| <= {bound:e} {what})",
+                                    data.time[r], col[r]
+                                ),
+                            )
+                            .in_column(data.labels[k].clone())
+                            .with_hint(
+                                "no real ground reaction reaches this: check the file (a \
+                                 corrupted value, a wrong unit or a column of another quantity)",
+                            ),
+                        ));
+                    }
+                }
+            }
         }
         Ok(ExternalLoads {
             forces,

@@ -122,8 +122,19 @@ pub struct ParseOptions {
     /// Accept duplicate column labels by renaming the later copies the way OpenSim's
     /// `Storage::makeStorageLabelsUnique` does: the second `x` becomes `1_x` (the third `2_x`,
     /// skipping names already taken). This is how OpenSim names the second force plate
-    /// (`1_ground_force_vx`). Off by default: duplicate labels are an error.
+    /// (`1_ground_force_vx`). Off by default: duplicate labels are kept as they are and listed
+    /// in [`Storage::duplicate_labels`]; whoever reads the file by name refuses a duplicated
+    /// label it uses ([`Storage::refuse_duplicate`]) and warns about those it does not use
+    /// ([`Storage::unused_duplicates_warning`]).
     pub rename_duplicate_labels: bool,
+}
+
+/// A column label that occurs more than once in a file.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct DuplicateLabel {
+    pub label: String,
+    /// 1-based column numbers of every copy, counting time as column 1.
+    pub columns: Vec<usize>,
 }
 
 /// The contents of an OpenSim storage file: header, column labels, time and data columns.
@@ -145,6 +156,8 @@ pub struct Storage {
     pub time: Vec<f64>,
     /// Column-major data, one `Vec` (of `time.len()` finite values) per label.
     columns: Vec<Vec<f64>>,
+    /// Labels that occur more than once (kept as they are; a reader by name must not use them).
+    pub duplicate_labels: Vec<DuplicateLabel>,
 }
 
 /// Header keys recognised in SIMM style (`key value`, no `=`), case-sensitive as in OpenSim
@@ -283,15 +296,38 @@ fn make_labels_unique(labels: &mut [String]) {
     }
 }
 
+/// Labels occurring more than once; `offset` is added to the 0-based index of each copy.
+fn duplicates_of(labels: &[String], offset: usize) -> Vec<DuplicateLabel> {
+    let mut out: Vec<DuplicateLabel> = Vec::new();
+    let mut first: HashMap<&str, usize> = HashMap::new();
+    for (i, label) in labels.iter().enumerate() {
+        match first.get(label.as_str()) {
+            Some(&j) => match out.iter_mut().find(|d| d.label == *label) {
+                Some(d) => d.columns.push(i + offset),
+                None => out.push(DuplicateLabel {
+                    label: label.clone(),
+                    columns: vec![j + offset, i + offset],
+                }),
+            },
+            None => {
+                first.insert(label, i);
+            }
+        }
+    }
+    out
+}
+
 impl Storage {
     /// Parse the text of a `.sto`/`.mot` file; `source` names it in errors.
     ///
     /// Errors (each with file, 1-based line and column label where they apply):
-    /// no `endheader`; no column labels; first label not `time` (case-insensitive); duplicate
-    /// labels (see [`ParseOptions::rename_duplicate_labels`]); a row with too few or too many
+    /// no `endheader`; no column labels; first label not `time` (case-insensitive); a row with
+    /// too few or too many
     /// values; a value that is not a number, NaN or infinite; time not strictly increasing; no
     /// data rows; a malformed `nRows`/`nColumns`/`inDegrees`/`version`/`DataType` entry; and, in
-    /// version 0/1 files, `nRows`/`nColumns` disagreeing with the data.
+    /// version 0/1 files, `nRows`/`nColumns` disagreeing with the data. Duplicate labels are
+    /// not an error here: they are listed in [`Storage::duplicate_labels`] (see
+    /// [`ParseOptions::rename_duplicate_labels`]).
     ///
     /// On that last check: OpenSim's legacy reader (used for every version 0/1 `.sto`/`.mot`)
     /// only warns when `nColumns` differs from the number of labels, but it then reads exactly
@@ -457,33 +493,11 @@ impl Storage {
             };
             return Err(e);
         }
-        // Duplicate labels.
-        let mut seen: HashMap<&str, usize> = HashMap::new();
-        let mut duplicate: Option<(String, usize, usize)> = None;
-        for (i, label) in all_labels.iter().enumerate() {
-            if let Some(&j) = seen.get(label.as_str()) {
-                duplicate = Some((label.clone(), j, i));
-                break;
-            }
-            seen.insert(label, i);
-        }
-        drop(seen);
-        if let Some((label, j, i)) = duplicate {
-            if options.rename_duplicate_labels {
-                make_labels_unique(&mut all_labels);
-            } else {
-                return Err(err(format!(
-                    "duplicate column label '{label}' (columns {} and {}, counting time as 1)",
-                    j + 1,
-                    i + 1
-                ))
-                .at_line(label_line)
-                .in_column(label.clone())
-                .with_hint(format!(
-                    "column labels must be unique; ParseOptions::rename_duplicate_labels renames \
-                     later copies like OpenSim's makeStorageLabelsUnique (1_{label}, ...)"
-                )));
-            }
+        // Duplicate labels: renamed on request, else kept and listed (refused where used).
+        let mut duplicate_labels = duplicates_of(&all_labels, 1);
+        if options.rename_duplicate_labels && !duplicate_labels.is_empty() {
+            make_labels_unique(&mut all_labels);
+            duplicate_labels.clear();
         }
         let n_fields = all_labels.len();
         if legacy {
@@ -600,6 +614,7 @@ impl Storage {
             labels: all_labels,
             time,
             columns,
+            duplicate_labels,
         })
     }
 
@@ -632,7 +647,6 @@ impl Storage {
                 columns.len()
             )));
         }
-        let mut seen: HashMap<&str, usize> = HashMap::new();
         for (i, label) in labels.iter().enumerate() {
             if label.trim().is_empty() {
                 return Err(err(format!("label {} is empty", i + 1)));
@@ -643,15 +657,9 @@ impl Storage {
                 )
                 .in_column(label.clone()));
             }
-            if let Some(j) = seen.insert(label, i) {
-                return Err(err(format!(
-                    "duplicate column label '{label}' (labels {} and {})",
-                    j + 1,
-                    i + 1
-                ))
-                .in_column(label.clone()));
-            }
         }
+        // Counting time as column 1, as in a file.
+        let duplicate_labels = duplicates_of(&labels, 2);
         if time.is_empty() {
             return Err(err("no data rows: time is empty".to_string()).in_column("time"));
         }
@@ -693,7 +701,57 @@ impl Storage {
             labels,
             time,
             columns,
+            duplicate_labels,
         })
+    }
+
+    /// The duplicate-label record of `label`, if it occurs more than once.
+    pub fn duplicate(&self, label: &str) -> Option<&DuplicateLabel> {
+        self.duplicate_labels.iter().find(|d| d.label == label)
+    }
+
+    /// The error for a duplicated label that is needed as `what` (e.g. "model coordinate").
+    pub fn refuse_duplicate(&self, d: &DuplicateLabel, what: &str) -> StorageError {
+        let cols: Vec<String> = d.columns.iter().map(usize::to_string).collect();
+        StorageError::new(
+            self.source.clone(),
+            format!(
+                "column label '{}' is the {what} '{}' and occurs {} times (columns {}, counting \
+                 time as 1): which one holds it is ambiguous",
+                d.label,
+                d.label,
+                d.columns.len(),
+                cols.join(", ")
+            ),
+        )
+        .in_column(d.label.clone())
+        .with_hint(format!(
+            "keep one column labelled '{}' and rename or delete the others (OpenSim would rename \
+             the later copies 1_{}, 2_{}, ...)",
+            d.label, d.label, d.label
+        ))
+    }
+
+    /// A warning listing the duplicated labels that `used` says are not read (none: `None`).
+    pub fn unused_duplicates_warning(&self, used: impl Fn(&str) -> bool) -> Option<String> {
+        let unused: Vec<String> = self
+            .duplicate_labels
+            .iter()
+            .filter(|d| !used(&d.label))
+            .map(|d| {
+                let cols: Vec<String> = d.columns.iter().map(usize::to_string).collect();
+                format!("'{}' (columns {})", d.label, cols.join(", "))
+            })
+            .collect();
+        if unused.is_empty() {
+            return None;
+        }
+        Some(format!(
+            "{}: {} duplicate column label(s) ignored, as their columns are not used: {}",
+            self.source,
+            unused.len(),
+            unused.join(", ")
+        ))
     }
 
     /// The column labelled `label` (exact, case-sensitive match), if any.
@@ -1283,18 +1341,29 @@ mod tests {
     }
 
     #[test]
-    fn error_duplicate_labels_and_renaming() {
+    fn duplicate_labels_kept_listed_or_renamed() {
         let text = "n\nendheader\ntime\tf\tg\tf\tf\n0\t1\t2\t3\t4\n";
-        let e = parse_err(text);
-        assert_eq!(e.line, Some(3));
+        let s = Storage::parse(text, "t").unwrap();
+        assert_eq!(s.labels, ["f", "g", "f", "f"]);
+        assert_eq!(s.duplicate_labels.len(), 1);
+        let d = s.duplicate("f").unwrap();
+        assert_eq!(d.columns, [2, 4, 5]);
+        assert!(s.duplicate("g").is_none());
+        let e = s.refuse_duplicate(d, "model coordinate");
         assert_eq!(e.column.as_deref(), Some("f"));
-        assert!(e.message.contains("columns 2 and 4"), "{e}");
+        assert!(e.message.contains("columns 2, 4, 5"), "{e}");
+        assert!(!e.to_string().contains("ParseOptions"), "{e}");
+        assert!(e.hint.unwrap().contains("rename or delete"));
+        let w = s.unused_duplicates_warning(|l| l == "g").unwrap();
+        assert!(w.contains("'f' (columns 2, 4, 5)"), "{w}");
+        assert!(s.unused_duplicates_warning(|l| l == "f").is_none());
         let opts = ParseOptions {
             rename_duplicate_labels: true,
         };
         let s = Storage::parse_with(text, "t", &opts).unwrap();
         assert_eq!(s.labels, ["f", "g", "1_f", "2_f"]);
         assert_eq!(s.column("2_f").unwrap(), [4.0]);
+        assert!(s.duplicate_labels.is_empty());
     }
 
     #[test]
@@ -1415,9 +1484,14 @@ mod tests {
             )
             .unwrap_err()
         };
-        assert!(f(vec!["a", "a"], vec![0.0], vec![vec![1.0], vec![1.0]])
-            .message
-            .contains("duplicate"));
+        let dup = Storage::from_columns(
+            "<request>",
+            vec!["a".into(), "a".into()],
+            vec![0.0],
+            vec![vec![1.0], vec![1.0]],
+        )
+        .unwrap();
+        assert_eq!(dup.duplicate("a").unwrap().columns, [2, 3]);
         assert!(f(vec!["a"], vec![0.0], vec![])
             .message
             .contains("1 labels but 0"));

@@ -15,6 +15,9 @@ pub struct ActuatorForces {
     pub warnings: Vec<String>,
 }
 
+/// Largest plausible actuator force (N) or torque (N·m): no real gait data reach it.
+pub const PLAUSIBLE_FORCE: f64 = 1e5;
+
 /// Time tolerance for "same time stamp" (s).
 const SAME_TIME: f64 = 1e-9;
 
@@ -39,6 +42,10 @@ impl ActuatorForces {
         times: &[f64],
     ) -> Result<ActuatorForces, Error> {
         let actuators = Self::model_actuators(model);
+        // Every column must name an actuator, so every duplicate is one that is used.
+        if let Some(d) = s.duplicate_labels.first() {
+            return Err(s.refuse_duplicate(d, "actuator force").into());
+        }
         let mut missing = Vec::new();
         let mut cols = Vec::new();
         for &a in &actuators {
@@ -78,6 +85,25 @@ impl ActuatorForces {
             .at(s.source.clone())
             .with_hint(hint)
             .into());
+        }
+        for (j, &c) in cols.iter().enumerate() {
+            let col = s.column_at(c);
+            if let Some(r) = col
+                .iter()
+                .position(|v| !v.is_finite() || v.abs() > PLAUSIBLE_FORCE)
+            {
+                return Err(InputError::new(
+                    "implausible-value",
+                    format!(
+                        "column '{}' at time {} s: actuator force {:e} is physically absurd \
+                         (plausible range |value| <= {PLAUSIBLE_FORCE:e} N or N·m)",
+                        model.forces[actuators[j]].name, s.time[r], col[r]
+                    ),
+                )
+                .at(s.source.clone())
+                .with_hint("no real gait data reach this: check the file (a corrupted value or a column of another quantity)")
+                .into());
+            }
         }
         let (t0, t1) = (s.time[0], s.time[s.time.len() - 1]);
         let mut values = Vec::with_capacity(times.len());

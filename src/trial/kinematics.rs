@@ -36,6 +36,16 @@ impl Kinematics {
         udot: Option<Storage>,
         declared: Option<AngleUnit>,
     ) -> Result<Kinematics, crate::error::Error> {
+        // Duplicate labels: refused where a coordinate is read, listed where they are not used.
+        let mut warnings: Vec<String> = Vec::new();
+        for s in std::iter::once(&q).chain(u.iter()).chain(udot.iter()) {
+            for c in &model.coordinates {
+                if let Some(d) = s.duplicate(&c.name) {
+                    return Err(s.refuse_duplicate(d, "model coordinate").into());
+                }
+            }
+            warnings.extend(s.unused_duplicates_warning(|l| model.coordinate_index(l).is_some()));
+        }
         // OpenSim converts only MotionType Rotational columns between degrees and radians
         // (SimbodyEngine::convertDegreesToRadians): a Coupled coordinate such as the Rajagopal
         // patella's knee_angle_r_beta is an angle, but its columns are always in radians.
@@ -46,7 +56,7 @@ impl Kinematics {
             .map(|c| c.name.as_str())
             .collect();
         let angle_unit = resolve_angle_unit(&q, &rotational, declared)?;
-        let mut warnings: Vec<String> = angle_unit.warning.iter().cloned().collect();
+        warnings.extend(angle_unit.warning.iter().cloned());
         let mut rates = Vec::new();
         for s in [u, udot].into_iter() {
             match s {
@@ -166,6 +176,11 @@ impl Kinematics {
             .filter(|l| model.coordinate_index(l).is_none())
             .cloned()
             .collect();
+        ignored.dedup_by(|a, b| a == b);
+        {
+            let mut seen = std::collections::HashSet::new();
+            ignored.retain(|l| seen.insert(l.clone()));
+        }
         for s in [&u_s, &udot_s].into_iter().flatten() {
             for l in &s.labels {
                 if model.coordinate_index(l).is_none() && !ignored.contains(l) {
@@ -179,6 +194,14 @@ impl Kinematics {
                 ignored.len(),
                 ignored.join(", ")
             ));
+        }
+        let degrees = angle_unit.unit == AngleUnit::Degrees;
+        check_plausible(model, &q.source, &q.time, &qv, 0, degrees)?;
+        if let Some(s) = &u_s {
+            check_plausible(model, &s.source, &q.time, &uv, 1, degrees)?;
+        }
+        if let (Some(s), Some(av)) = (&udot_s, &av) {
+            check_plausible(model, &s.source, &q.time, av, 2, degrees)?;
         }
         let has_speeds = u_s.is_some();
         if !has_speeds {
@@ -289,6 +312,58 @@ impl Kinematics {
             })
             .collect()
     }
+}
+
+/// Bounds beyond which no real gait data go, in SI after unit resolution, per derivative order
+/// (q, u, u̇): rotational (rad, rad/s, rad/s²) and translational (m, m/s, m/s²).
+pub const PLAUSIBLE_ROTATION: [f64; 3] = [1e3, 1e4, 1e6];
+pub const PLAUSIBLE_TRANSLATION: [f64; 3] = [1e3, 1e4, 1e6];
+
+/// Refuses a value beyond [`PLAUSIBLE_ROTATION`]/[`PLAUSIBLE_TRANSLATION`] (the first found:
+/// file, column, time, value, the plausible range). `order`: 0 = q, 1 = u, 2 = u̇;
+/// `degrees`: the file's rotational columns were in degrees (its value is then said too).
+pub fn check_plausible(
+    model: &Model,
+    source: &str,
+    time: &[f64],
+    rows: &[Vec<f64>],
+    order: usize,
+    degrees: bool,
+) -> Result<(), InputError> {
+    for (k, c) in model.coordinates.iter().enumerate() {
+        let translational = c.motion_type == MotionType::Translational;
+        let (bound, unit) = if translational {
+            (PLAUSIBLE_TRANSLATION[order], ["m", "m/s", "m/s²"][order])
+        } else {
+            (PLAUSIBLE_ROTATION[order], ["rad", "rad/s", "rad/s²"][order])
+        };
+        for (r, row) in rows.iter().enumerate() {
+            let v = row[k];
+            if !v.is_finite() || v.abs() > bound {
+                let what = ["coordinate", "speed", "acceleration"][order];
+                let in_file = if degrees && c.motion_type == MotionType::Rotational {
+                    format!(" (the file's {:e}, read in degrees)", v.to_degrees())
+                } else {
+                    String::new()
+                };
+                return Err(InputError::new(
+                    "implausible-value",
+                    format!(
+                        "column '{}' at time {} s: {what} {v:e} {unit}{in_file} is physically \
+                         absurd (plausible range |value| <= {bound:e} {unit}, after unit \
+                         resolution)",
+                        c.name, time[r]
+                    ),
+                )
+                .at(source.to_string())
+                .with_hint(
+                    "no real gait data reach this: check the file (a corrupted value, a wrong \
+                     unit or a column of another quantity)",
+                ));
+            }
+        }
+    }
+    Ok(())
 }
 
 fn check_same_grid(q: &Storage, other: &Storage) -> Result<(), InputError> {
