@@ -181,6 +181,61 @@ struct FrameInfo {
     in_body: Transform,
 }
 
+/// Elements of `<Model>` that are read (or refused when they hold what is not supported).
+const MODEL_ELEMENTS: &[&str] = &[
+    "Ground",
+    "BodySet",
+    "JointSet",
+    "ConstraintSet",
+    "ForceSet",
+    "ComponentSet",
+    "ContactGeometrySet",
+    "MarkerSet",
+    "ProbeSet",
+    "ControllerSet",
+    "gravity",
+    "credits",
+    "publications",
+    "length_units",
+    "force_units",
+];
+
+/// Elements of `<Model>` known not to change the mechanics: ignored, with a warning.
+const MODEL_IGNORED: &[(&str, &str)] = &[
+    (
+        "defaults",
+        "default objects for OpenSim's tools, e.g. ControlLinear; not part of the mechanics",
+    ),
+    ("ModelVisualPreferences", "display settings"),
+    (
+        "assembly_accuracy",
+        "assembly setting; kinematics are taken as given",
+    ),
+    ("validateForceSet", "OpenSim 3.x setting"),
+];
+
+/// Elements of an OpenSim `Set` (`<BodySet>`).
+const SET_ELEMENTS: &[&str] = &["objects", "groups"];
+
+/// Elements of a `<Body>`: mass properties and frames read, display ones accepted.
+const BODY_ELEMENTS: &[&str] = &[
+    "mass",
+    "mass_center",
+    "inertia",
+    "inertia_xx",
+    "inertia_yy",
+    "inertia_zz",
+    "inertia_xy",
+    "inertia_xz",
+    "inertia_yz",
+    "WrapObjectSet",
+    "components",
+    "FrameGeometry",
+    "frame_geometry",
+    "attached_geometry",
+    "Appearance",
+];
+
 #[derive(Default)]
 struct Loader {
     bodies: Vec<Body>,
@@ -226,6 +281,7 @@ impl Loader {
     }
 
     fn load(mut self, m: Node) -> Result<Model, ModelError> {
+        self.check_model_elements(m)?;
         let name = xml::name(m).to_string();
         let gravity = xml::child_vec3_or(m, "gravity", Vector3::new(0.0, -9.80665, 0.0))?;
 
@@ -260,6 +316,20 @@ impl Loader {
         let joint_nodes: Vec<Node> = xml::child(m, "JointSet")
             .map(set_objects)
             .unwrap_or_default();
+        for (i, j) in joint_nodes.iter().enumerate() {
+            let name = xml::name(*j);
+            if let Some(first) = joint_nodes[..i].iter().find(|o| xml::name(**o) == name) {
+                return Err(ModelError::at(
+                    Invalid,
+                    *j,
+                    format!(
+                        "joint name '{name}' is used twice (also at line {})",
+                        first.document().text_pos_at(first.range().start).row
+                    ),
+                )
+                .with_hint("joints need distinct names: frames and paths name them"));
+            }
+        }
         for j in &joint_nodes {
             let jpath = format!("/jointset/{}", xml::name(*j));
             if let Some(frames) = xml::child(*j, "frames") {
@@ -434,6 +504,75 @@ impl Loader {
         })
     }
 
+    /// Refuses the elements of `<Model>`, `<BodySet>` and each `<Body>` that are not known (an
+    /// unknown element may change the mechanics); known elements that do not are accepted
+    /// (display and bibliographic ones with a warning).
+    fn check_model_elements(&mut self, m: Node) -> Result<(), ModelError> {
+        let unknown = |n: Node, owner: &str, known: &[&str]| {
+            ModelError::at(
+                Unsupported,
+                n,
+                format!(
+                    "unknown element <{}> in <{owner}>: it may change the mechanics, so it is not \
+                     ignored",
+                    n.tag_name().name()
+                ),
+            )
+            .with_hint(format!(
+                "remove it, or check its spelling; known elements of <{owner}>: {}",
+                known.join(", ")
+            ))
+        };
+        for c in xml::elements(m) {
+            let tag = c.tag_name().name();
+            if MODEL_ELEMENTS.contains(&tag) {
+                let allowed: &[&str] = match tag {
+                    "length_units" => &["meters", "meter", "m"],
+                    "force_units" => &["N", "newtons", "newton"],
+                    _ => &[],
+                };
+                let v = xml::text(c);
+                if !allowed.is_empty() && !v.is_empty() && !allowed.contains(&v) {
+                    return Err(ModelError::at(
+                        Unsupported,
+                        c,
+                        format!("<{tag}> is '{v}': only SI units are supported"),
+                    )
+                    .with_hint(format!("the model must be in SI ({})", allowed[0])));
+                }
+                continue;
+            }
+            if let Some((_, what)) = MODEL_IGNORED.iter().find(|(t, _)| *t == tag) {
+                self.warnings.push(format!("ignored <{tag}> ({what})"));
+                continue;
+            }
+            let known: Vec<&str> = MODEL_ELEMENTS
+                .iter()
+                .copied()
+                .chain(MODEL_IGNORED.iter().map(|(t, _)| *t))
+                .collect();
+            return Err(unknown(c, "Model", &known));
+        }
+        if let Some(set) = xml::child(m, "BodySet") {
+            for c in xml::elements(set) {
+                if !SET_ELEMENTS.contains(&c.tag_name().name()) {
+                    return Err(unknown(c, "BodySet", SET_ELEMENTS));
+                }
+            }
+            for b in set_objects(set) {
+                if b.tag_name().name() != "Body" {
+                    continue; // refused by `body`, with its own message
+                }
+                for c in xml::elements(b) {
+                    if !BODY_ELEMENTS.contains(&c.tag_name().name()) {
+                        return Err(unknown(c, "Body", BODY_ELEMENTS));
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
     fn ignore_nonempty(&mut self, m: Node, set: &str, what: &str) {
         if let Some(s) = xml::child(m, set) {
             let n = set_objects(s).len();
@@ -575,6 +714,15 @@ impl Loader {
             ));
         }
         let name = xml::name(f);
+        let path = format!("{owner_path}/{name}");
+        if pending.iter().any(|p| p.path == path) || self.frames.contains_key(&path) {
+            return Err(ModelError::at(
+                Invalid,
+                f,
+                format!("frame name '{name}' is used twice in {owner_path}"),
+            )
+            .with_hint("frames of one component need distinct names: sockets name them by path"));
+        }
         pending.push(PendingFrame {
             path: format!("{owner_path}/{name}"),
             owner: owner_path.to_string(),
