@@ -71,6 +71,10 @@ struct Chosen {
     swing: Option<Swing>,
     side: Option<Side>,
     side_inferred: bool,
+    /// How the interval was chosen (for `events.rule` when no events were used).
+    rule: String,
+    /// What a person must know about the interval (cut back to the data, ...).
+    warnings: Vec<String>,
 }
 
 fn deg_or_m(model: &Model, k: usize, x: f64) -> f64 {
@@ -156,19 +160,30 @@ fn choose_rows(inputs: &TrialInputs, args: &AnalyzeArgs) -> Result<Chosen, Error
             let swing = find_swing(&events, &kin.time, knee, *end, side.letter())?;
             Ok(Chosen {
                 rows: strided(swing.start_row, swing.end_row),
+                warnings: swing.notes.clone(),
                 swing: Some(swing),
                 side: Some(side),
                 side_inferred: false,
+                rule: String::new(),
             })
         }
         Interval::Times(times) => {
             let rows = kin.rows_nearest(times)?;
             let (side, inferred) = infer_side(inputs, args, rows[0]);
+            let rule = format!(
+                "frames given by the caller (--times): the kinematics rows nearest the {} \
+                 requested times, {}–{} s",
+                times.len(),
+                kin.time[rows[0]],
+                kin.time[rows[rows.len() - 1]]
+            );
             Ok(Chosen {
                 rows,
                 swing: None,
                 side,
                 side_inferred: inferred,
+                rule,
+                warnings: vec![],
             })
         }
         Interval::Explicit { from, to } => {
@@ -183,14 +198,67 @@ fn choose_rows(inputs: &TrialInputs, args: &AnalyzeArgs) -> Result<Chosen, Error
             }
             let rows = strided(all[0], all[all.len() - 1]);
             let (side, inferred) = infer_side(inputs, args, rows[0]);
+            let fmt = |x: &Option<f64>, what: &str| {
+                x.map_or(format!("{what} of the kinematics"), |x| format!("{x} s"))
+            };
+            let rule = format!(
+                "interval given by the caller (--from/--to): requested {} to {}, analysed {}–{} s \
+                 (the kinematics rows inside it)",
+                fmt(from, "start"),
+                fmt(to, "end"),
+                kin.time[rows[0]],
+                kin.time[rows[rows.len() - 1]]
+            );
+            let warnings = crate::commands::iaa::interval_cut_warning(kin, *from, *to, &rows)
+                .into_iter()
+                .collect();
             Ok(Chosen {
                 rows,
                 swing: None,
                 side,
                 side_inferred: inferred,
+                rule,
+                warnings,
             })
         }
     }
+}
+
+/// A warning when the swing side's foot carries a vertical load above the threshold at most
+/// frames of the interval (the side analysed as swinging is in stance).
+fn loaded_swing_foot_warning(
+    inputs: &TrialInputs,
+    args: &AnalyzeArgs,
+    side: Side,
+    rows: &[usize],
+) -> Option<String> {
+    let foot = foot_of(inputs, side)?;
+    let (t, fy) = vertical_force(inputs, foot)?;
+    let loaded = rows
+        .iter()
+        .filter(|&&r| {
+            let time = inputs.kinematics.time[r];
+            let i = t.partition_point(|&x| x < time).min(t.len() - 1);
+            let j = if i > 0 && (t[i - 1] - time).abs() < (t[i] - time).abs() {
+                i - 1
+            } else {
+                i
+            };
+            fy[j].abs() > args.event_threshold
+        })
+        .count();
+    if 2 * loaded <= rows.len() {
+        return None;
+    }
+    Some(format!(
+        "side '{}' is analysed as the swing limb, but its foot ({}) carries a vertical ground \
+         reaction above {} N at {loaded} of the {} frames: this is stance, not swing (the limb \
+         groups swing/stance are then the wrong way round); check --side and the interval",
+        side.letter(),
+        inputs.model.bodies[foot].name,
+        args.event_threshold,
+        rows.len()
+    ))
 }
 
 /// The swing side: given, or the only foot whose measured force is below the threshold at t0.
@@ -543,9 +611,23 @@ fn decomposition_json(
     let focus_ok = focus
         .iter()
         .all(|&k| !flagged.contains(&m.coordinates[k].name));
+    let valid = if focus.is_empty() {
+        flagged.is_empty()
+    } else {
+        focus_ok
+    };
+    let mut exceeding = Map::new();
+    for name in &flagged {
+        let k = m.coordinate_index(name).expect("flagged coordinate");
+        exceeding.insert(name.clone(), json!(residual[k]));
+    }
     doc.insert(
         "reconstruction_check".into(),
         json!({
+            "valid": valid,
+            "valid_means": if focus.is_empty() { "no coordinate's residual at t1 is above the threshold" } else { "no residual at t1 of the swing side's knee, hip and ankle is above the threshold" },
+            "residuals_exceeding_at_t1": exceeding,
+            "analysis": if problem.joint_moments { "net joint moments" } else { "actuators" },
             "threshold": {"rotational_deg": args.residual_threshold, "translational_m": args.residual_threshold * 0.01},
             "coordinates_exceeding": flagged,
             "valid_for_focus_coordinates": focus_ok,
@@ -604,6 +686,16 @@ pub fn analyze(
     let mut doc = Map::new();
     doc.insert("generator".into(), json!({"software": "gaitdecomp", "version": env!("CARGO_PKG_VERSION"), "analysis": "induced positions (Anderson, Goldberg, Pandy & Delp 2004)"}));
     let mut warnings = inputs.warnings.clone();
+    warnings.extend(chosen.warnings.iter().cloned());
+    if let Some(s) = side {
+        warnings.extend(loaded_swing_foot_warning(inputs, args, s, &chosen.rows));
+    }
+    let no_forces_note = "no actuator forces given (--forces; the service's forces): only the \
+        decomposition by net joint moment (joint_moment_decomposition) is computed; per-muscle \
+        induced positions, muscle groups and per-unit-force values need the actuator forces";
+    if forces.is_none() {
+        warnings.push(no_forces_note.to_string());
+    }
 
     // The actuator analysis (with the trial's forces) and the joint-moment one, run together:
     // they solve the same equations of motion at the same frames.
@@ -775,6 +867,7 @@ pub fn analyze(
         for k in ["method", "coordinates", "q0", "qdot0"] {
             doc.insert(k.into(), jm_doc[k].clone());
         }
+        doc.insert("per_muscle_results".into(), json!(no_forces_note));
     }
     doc.insert("joint_moment_decomposition".into(), Value::Object(jm_doc));
 
@@ -813,7 +906,7 @@ pub fn analyze(
             )),
         );
     } else {
-        ev.insert("rule".into(), json!("interval given by the caller"));
+        ev.insert("rule".into(), json!(chosen.rule));
     }
     doc.insert("events".into(), Value::Object(ev));
     doc.insert(
@@ -828,14 +921,70 @@ pub fn analyze(
         }),
     );
     doc.insert("warnings".into(), json!(warnings));
-    let document = Value::Object(doc);
+    // The reconstruction check first: a failed check must be impossible to miss.
+    let check = match doc.get("reconstruction_check") {
+        Some(c) => c.clone(),
+        None => doc["joint_moment_decomposition"]["reconstruction_check"].clone(),
+    };
+    let mut top = Map::new();
+    top.insert("reconstruction_check".into(), check);
+    doc.remove("reconstruction_check");
+    top.extend(doc);
+    let document = Value::Object(top);
     let knee_flexion = focus_names.first().and_then(|k| flexion_sign_of(m, k));
-    let summary = summary_text(&document, side, &focus_names, knee_flexion.as_ref());
+    let mut summary = summary_text(&document, side, &focus_names, knee_flexion.as_ref());
+    if let Some(line) = failed_check_line(&document, m, &focus_names) {
+        summary = format!("{line}\n{summary}");
+    }
     Ok(AnalyzeOutput {
         document,
         summary,
         warnings,
     })
+}
+
+/// The summary's first line when the reconstruction check failed.
+fn failed_check_line(doc: &Value, m: &Model, focus: &[String]) -> Option<String> {
+    let c = &doc["reconstruction_check"];
+    if c["valid"].as_bool() != Some(false) {
+        return None;
+    }
+    let threshold = c["threshold"]["rotational_deg"]
+        .as_f64()
+        .unwrap_or(f64::NAN);
+    let exceeding = c["residuals_exceeding_at_t1"].as_object()?;
+    // The coordinates the validity is about first (the swing side's), then how many more.
+    let shown: Vec<&String> = exceeding
+        .keys()
+        .filter(|k| focus.is_empty() || focus.contains(k))
+        .collect();
+    let parts: Vec<String> = shown
+        .iter()
+        .map(|name| {
+            let v = exceeding[name.as_str()].as_f64().unwrap_or(f64::NAN);
+            let rotational = m
+                .coordinate_index(name)
+                .is_none_or(|k| m.coordinates[k].is_rotational);
+            if rotational {
+                format!("{name} {v:+.2} deg")
+            } else {
+                format!("{name} {v:+.4} m")
+            }
+        })
+        .collect();
+    let more = exceeding.len() - shown.len();
+    let more = if more > 0 {
+        format!(" (and {more} other coordinate(s))")
+    } else {
+        String::new()
+    };
+    Some(format!(
+        "RECONSTRUCTION CHECK FAILED: residual (observed - sum) at t1 above the threshold \
+         ({threshold} deg / {} m): {}{more}; the contributions do not add up to the observed \
+         motion, so this decomposition does not explain it (see reconstruction_check)",
+        threshold * 0.01,
+        parts.join(", ")
+    ))
 }
 
 /// The paper's Fig. 1 terms for the swing knee, as text: each value in the model's sign with the

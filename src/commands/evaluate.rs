@@ -6,7 +6,7 @@ use serde_json::{json, Map, Value};
 
 use crate::error::{Error, InputError};
 use crate::io::storage::{AngleUnit, Storage};
-use crate::model::{self, Model};
+use crate::model::Model;
 use crate::report::primitives::{Evaluator, FrameInput};
 use crate::trial::Kinematics;
 
@@ -38,7 +38,7 @@ pub fn load_model(path: &Path, actuators: Option<&Path>) -> Result<Model, Error>
                 .at(an.clone()),
             )
         })?;
-        model::add_actuator_file(&mut m, &text).map_err(|e| Error::model(&an, e))?;
+        super::add_actuators(&mut m, &text, &path.display().to_string(), &an)?;
     }
     Ok(m)
 }

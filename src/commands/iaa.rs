@@ -140,6 +140,31 @@ pub fn select_rows(
     Ok(rows)
 }
 
+/// A warning when the requested `--from`/`--to` reach beyond the kinematics and were cut back
+/// to the data (`rows`: the rows used).
+pub fn interval_cut_warning(
+    kin: &Kinematics,
+    from: Option<f64>,
+    to: Option<f64>,
+    rows: &[usize],
+) -> Option<String> {
+    let (t0, t1) = (kin.time[0], kin.time[kin.n_frames() - 1]);
+    let before = from.is_some_and(|a| a < t0 - 1e-9);
+    let after = to.is_some_and(|b| b > t1 + 1e-9);
+    if !(before || after) || rows.is_empty() {
+        return None;
+    }
+    let fmt = |x: Option<f64>| x.map_or("-".to_string(), |x| format!("{x}"));
+    Some(format!(
+        "requested interval {}–{} s reaches beyond the kinematics ({t0}–{t1} s): cut back to the \
+         data, the analysis covers {}–{} s",
+        fmt(from),
+        fmt(to),
+        kin.time[rows[0]],
+        kin.time[rows[rows.len() - 1]]
+    ))
+}
+
 /// Holds locked coordinates at their default value with zero speed, as OpenSim's AnalyzeTool does.
 fn apply_locks(model: &Model, kin: &mut Kinematics) {
     for (k, c) in model.coordinates.iter().enumerate() {
@@ -360,7 +385,14 @@ pub fn read_problem(args: &IaaArgs) -> Result<IaaProblem, Error> {
         (Some(p), false) => Some(Storage::read(p)?),
         _ => None,
     };
-    problem_for_rows(&inputs, rows, forces.as_ref(), args.joint_moments)
+    let cut = if args.times.is_empty() {
+        interval_cut_warning(&inputs.kinematics, args.from, args.to, &rows)
+    } else {
+        None
+    };
+    let mut problem = problem_for_rows(&inputs, rows, forces.as_ref(), args.joint_moments)?;
+    problem.warnings.extend(cut);
+    Ok(problem)
 }
 
 fn contact_settings(
