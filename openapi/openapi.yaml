@@ -320,8 +320,8 @@ components:
       additionalProperties: false
       description: The contact model that replaces the measured ground reaction.
       properties:
-        model: {type: string, enum: [rolling, weld, point, none], description: 'rolling (OpenSim RollingOnSurfaceConstraint, default), weld, point, or none (measured loads applied as a contributor).'}
-        bodies: {type: array, items: {type: string}, description: 'Bodies that can contact the ground (default: the bodies the loads act on).'}
+        model: {type: string, enum: [rolling, weld, point, none], description: 'rolling (OpenSim RollingOnSurfaceConstraint, default), weld, point, or none (measured loads applied as a contributor; then bodies, force_threshold_N and switching_rule are refused: 422 bad-option at /contact).'}
+        bodies: {type: array, uniqueItems: true, items: {type: string}, description: 'Bodies that can contact the ground (default: the bodies the loads act on); each once (422 bad-option at the repeated one).'}
         force_threshold_N: {type: number, description: 'A foot is constrained while its measured force exceeds this (N, default 10).'}
         switching_rule: {type: string, enum: [norm, vertical], description: 'norm: |F| (OpenSim, default); vertical: F_y.'}
     PositionsInterval:
@@ -331,7 +331,7 @@ components:
       properties:
         from_s: {type: number, description: First time (s).}
         to_s: {type: number, description: Last time (s).}
-        times_s: {type: array, items: {type: number}, description: 'Times (s): the nearest kinematics frames.'}
+        times_s: {type: array, minItems: 1, uniqueItems: true, items: {type: number}, description: 'Times (s): the nearest kinematics frames; at least one, each once (422 bad-interval).'}
         start_event: {type: string, enum: [toe-off], description: Start at toe-off of the swing side (needs side).}
         end_event: {type: string, enum: [peak-knee-flexion, heel-strike], description: End at peak knee flexion or the last frame before heel strike.}
     IaaInterval:
@@ -341,14 +341,14 @@ components:
       properties:
         from_s: {type: number, description: First time (s).}
         to_s: {type: number, description: Last time (s).}
-        times_s: {type: array, items: {type: number}, description: 'Times (s): the nearest kinematics frames.'}
+        times_s: {type: array, minItems: 1, uniqueItems: true, items: {type: number}, description: 'Times (s): the nearest kinematics frames; at least one, each once (422 bad-interval).'}
     Groups:
       type: object
       additionalProperties: false
       description: Group overrides.
       properties:
-        anatomical: {type: object, additionalProperties: {type: array, items: {type: string}}, description: 'Anatomical group -> base muscle names (replaces the paper''s members).'}
-        custom: {type: object, additionalProperties: {type: array, items: {type: string}}, description: Extra group -> contributor names.}
+        anatomical: {type: object, propertyNames: {minLength: 1}, additionalProperties: {type: array, uniqueItems: true, items: {type: string}}, description: 'Anatomical group -> base muscle names (replaces the paper''s members); each member once, each group named (422 invalid-groups).'}
+        custom: {type: object, propertyNames: {minLength: 1}, additionalProperties: {type: array, uniqueItems: true, items: {type: string}}, description: 'Extra group -> contributor names; each member once, each group named (422 invalid-groups).'}
     Events:
       type: object
       additionalProperties: false

@@ -332,7 +332,8 @@ impl Parts {
             angles: o.angle_unit.map(|a| a.unit()),
             ..IaaArgs::default()
         };
-        crate::service::request::apply_contact(o.contact, &mut iaa);
+        crate::service::request::apply_contact(o.contact, &mut iaa, "options#")
+            .map_err(in_options_part)?;
         let model_name = model.name.clone();
         let inputs = trial_inputs(model, q, rates, external, &mut iaa, o.filter, "options#")
             .map_err(in_options_part)?;

@@ -693,7 +693,14 @@ fn external_loads(
     ExternalLoads::from_parts(specs, data).map_err(|err| lib(err.into(), ""))
 }
 
-pub fn apply_contact(c: &Option<ContactJson>, args: &mut IaaArgs) {
+/// The contact options onto the analysis' arguments (pointers under `prefix`): a body listed
+/// twice (two identical constraints, then a singular system) and options that `"model": "none"`
+/// would ignore are refused.
+pub fn apply_contact(
+    c: &Option<ContactJson>,
+    args: &mut IaaArgs,
+    prefix: &str,
+) -> Result<(), ApiError> {
     if let Some(c) = c {
         if let Some(m) = c.model {
             args.contact = match m {
@@ -702,8 +709,40 @@ pub fn apply_contact(c: &Option<ContactJson>, args: &mut IaaArgs) {
                 ContactKind::Point => ContactModel::Point,
                 ContactKind::None => ContactModel::None,
             };
+            if matches!(m, ContactKind::None) {
+                let ignored: Vec<&str> = [
+                    ("bodies", c.bodies.is_some()),
+                    ("force_threshold_N", c.force_threshold_n.is_some()),
+                    ("switching_rule", c.switching_rule.is_some()),
+                ]
+                .iter()
+                .filter(|x| x.1)
+                .map(|x| x.0)
+                .collect();
+                if !ignored.is_empty() {
+                    return Err(ApiError::invalid(
+                        "bad-option",
+                        format!(
+                            "contact model \"none\" has no contacts: {} would be ignored",
+                            ignored.join(", ")
+                        ),
+                        format!("{prefix}/contact"),
+                    )
+                    .with_hint("drop them, or choose a contact model (rolling, weld, point)"));
+                }
+            }
         }
         if let Some(b) = &c.bodies {
+            for (i, body) in b.iter().enumerate() {
+                if b[..i].contains(body) {
+                    return Err(ApiError::invalid(
+                        "bad-option",
+                        format!("contact body '{body}' is listed twice"),
+                        format!("{prefix}/contact/bodies/{i}"),
+                    )
+                    .with_hint("list each contact body once"));
+                }
+            }
             args.contact_bodies = b.clone();
         }
         if let Some(t) = c.force_threshold_n {
@@ -716,6 +755,7 @@ pub fn apply_contact(c: &Option<ContactJson>, args: &mut IaaArgs) {
             };
         }
     }
+    Ok(())
 }
 
 /// The common part of both analyses: model, kinematics (and their filter), forces, loads, contact.
@@ -741,7 +781,7 @@ fn prepare(
         angles: Some(kin.angle_unit.unit()),
         ..IaaArgs::default()
     };
-    apply_contact(contact, &mut args);
+    apply_contact(contact, &mut args, "")?;
     let model_name = model.name.clone();
     let inputs = trial_inputs(model, q, rates, external, &mut args, filter, "")?;
     Ok((
@@ -754,6 +794,29 @@ fn prepare(
         },
         args,
     ))
+}
+
+/// A `times_s` list of either analysis: at least one time, each once (pointers at `at`).
+fn check_times(t: &[f64], at: &str) -> Result<(), ApiError> {
+    if t.is_empty() {
+        return Err(ApiError::invalid(
+            "bad-interval",
+            "times_s is empty: no frame would be analysed",
+            at,
+        )
+        .with_hint("give at least one time, or from_s/to_s, or no interval (every frame)"));
+    }
+    for (k, x) in t.iter().enumerate() {
+        if t[..k].contains(x) {
+            return Err(ApiError::invalid(
+                "bad-interval",
+                format!("time {x} s is listed twice in times_s"),
+                format!("{at}/{k}"),
+            )
+            .with_hint("list each time once"));
+        }
+    }
+    Ok(())
 }
 
 /// The interval of an induced position analysis.
@@ -770,9 +833,7 @@ pub fn positions_interval(i: &Option<IntervalJson>, prefix: &str) -> Result<Inte
         (false, None, None, None) => Ok(Interval::Explicit { from: None, to: None }),
         (true, None, None, None) => Ok(Interval::Explicit { from: i.from_s, to: i.to_s }),
         (false, Some(t), None, None) => {
-            if t.is_empty() {
-                return Err(ApiError::invalid("bad-interval", "times_s is empty", format!("{at}/times_s")));
-            }
+            check_times(t, &format!("{at}/times_s"))?;
             Ok(Interval::Times(t.clone()))
         }
         (false, None, Some(StartEventJson::ToeOff), Some(end)) => Ok(Interval::Events {
@@ -831,6 +892,29 @@ pub fn positions_args(
     }
     let mut overrides = GroupOverrides::default();
     if let Some(g) = &o.groups {
+        for (kind, groups) in [("anatomical", &g.anatomical), ("custom", &g.custom)] {
+            for (name, members) in groups.iter().flatten() {
+                let at = format!("{prefix}/groups/{kind}/{}", escape(name));
+                if name.trim().is_empty() {
+                    return Err(ApiError::invalid(
+                        "invalid-groups",
+                        format!("a {kind} group has no name"),
+                        at,
+                    )
+                    .with_hint("name each group (the name is its key in the results)"));
+                }
+                for (k, m) in members.iter().enumerate() {
+                    if members[..k].contains(m) {
+                        return Err(ApiError::invalid(
+                            "invalid-groups",
+                            format!("'{m}' is listed twice in group '{name}': it would count twice in the group's sum"),
+                            format!("{at}/{k}"),
+                        )
+                        .with_hint("list each member of a group once"));
+                    }
+                }
+            }
+        }
         overrides.anatomical = g.anatomical.clone().unwrap_or_default();
         overrides.custom = g.custom.clone().unwrap_or_default();
     }
@@ -920,6 +1004,9 @@ pub fn iaa_job(
             "give from_s/to_s or times_s, not both",
             format!("{prefix}/interval"),
         ));
+    }
+    if let Some(t) = &i.times_s {
+        check_times(t, &format!("{prefix}/interval/times_s"))?;
     }
     Ok(IaaJob {
         prepared,
