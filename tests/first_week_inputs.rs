@@ -540,13 +540,20 @@ fn toe_off_before_the_kinematics_is_a_warning() {
         "gait2354_subject01.osim",
         "gait2354_CMC_Actuators.xml",
         true,
-        Side::Right,
+        Side::Left,
         Interval::Events {
             end: EndEvent::PeakKneeFlexion,
         },
     );
-    let Ok(out) = run(&args) else { return };
+    let out = run(&args).unwrap();
     let notes = out.document["events"]["notes"].as_array().unwrap().clone();
+    // gait2354's left toe-off (0.7983 s) precedes the kinematics (0.83 s).
+    assert!(
+        notes
+            .iter()
+            .any(|n| n.as_str().unwrap().contains("precedes the kinematics")),
+        "{notes:?}"
+    );
     let w = warnings_of(&out.document);
     for n in notes {
         assert!(

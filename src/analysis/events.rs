@@ -91,7 +91,13 @@ pub fn find_swing(
             continue;
         }
         if clamped {
-            notes.push(format!("toe-off at {to} s precedes the kinematics ({k0} s): the interval starts at their first row"));
+            notes.push(format!(
+                "toe-off at {} s precedes the kinematics ({} s): the interval starts at their \
+                 first row, {} s, not at the toe-off",
+                secs(to),
+                secs(k0),
+                secs(kin_time[start_row])
+            ));
         }
         let last_row = kin_time
             .partition_point(|&t| t < swing_end)
@@ -100,7 +106,11 @@ pub fn find_swing(
             continue;
         }
         if hs.is_none() || swing_end > k1 {
-            notes.push(format!("the heel strike after this toe-off is not inside the kinematics (they end at {k1} s)"));
+            notes.push(format!(
+                "the heel strike after this toe-off is not inside the kinematics (they end at {} \
+                 s)",
+                secs(k1)
+            ));
         }
         let end_row = match end {
             EndEvent::HeelStrike => last_row,
@@ -157,4 +167,9 @@ mod tests {
         assert_eq!(e.toe_off, vec![0.2]);
         assert_eq!(e.heel_strike, vec![0.7000000000000001]);
     }
+}
+
+/// A time in seconds for a message: rounded to the microsecond (0.83, not 0.8300000000000001).
+pub fn secs(t: f64) -> String {
+    format!("{}", (t * 1e6).round() / 1e6)
 }

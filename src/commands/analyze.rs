@@ -174,8 +174,8 @@ fn choose_rows(inputs: &TrialInputs, args: &AnalyzeArgs) -> Result<Chosen, Error
                 "frames given by the caller (--times): the kinematics rows nearest the {} \
                  requested times, {}–{} s",
                 times.len(),
-                kin.time[rows[0]],
-                kin.time[rows[rows.len() - 1]]
+                crate::analysis::events::secs(kin.time[rows[0]]),
+                crate::analysis::events::secs(kin.time[rows[rows.len() - 1]])
             );
             Ok(Chosen {
                 rows,
@@ -199,15 +199,17 @@ fn choose_rows(inputs: &TrialInputs, args: &AnalyzeArgs) -> Result<Chosen, Error
             let rows = strided(all[0], all[all.len() - 1]);
             let (side, inferred) = infer_side(inputs, args, rows[0]);
             let fmt = |x: &Option<f64>, what: &str| {
-                x.map_or(format!("{what} of the kinematics"), |x| format!("{x} s"))
+                x.map_or(format!("{what} of the kinematics"), |x| {
+                    format!("{} s", crate::analysis::events::secs(x))
+                })
             };
             let rule = format!(
                 "interval given by the caller (--from/--to): requested {} to {}, analysed {}–{} s \
                  (the kinematics rows inside it)",
                 fmt(from, "start"),
                 fmt(to, "end"),
-                kin.time[rows[0]],
-                kin.time[rows[rows.len() - 1]]
+                crate::analysis::events::secs(kin.time[rows[0]]),
+                crate::analysis::events::secs(kin.time[rows[rows.len() - 1]])
             );
             let warnings = crate::commands::iaa::interval_cut_warning(kin, *from, *to, &rows)
                 .into_iter()

@@ -154,14 +154,17 @@ pub fn interval_cut_warning(
     if !(before || after) || rows.is_empty() {
         return None;
     }
-    let fmt = |x: Option<f64>| x.map_or("-".to_string(), |x| format!("{x}"));
+    use crate::analysis::events::secs;
+    let fmt = |x: Option<f64>| x.map_or("-".to_string(), secs);
     Some(format!(
-        "requested interval {}–{} s reaches beyond the kinematics ({t0}–{t1} s): cut back to the \
+        "requested interval {}–{} s reaches beyond the kinematics ({}–{} s): cut back to the \
          data, the analysis covers {}–{} s",
         fmt(from),
         fmt(to),
-        kin.time[rows[0]],
-        kin.time[rows[rows.len() - 1]]
+        secs(t0),
+        secs(t1),
+        secs(kin.time[rows[0]]),
+        secs(kin.time[rows[rows.len() - 1]])
     ))
 }
 
