@@ -300,7 +300,7 @@ components:
       required: [applied_to_body]
       description: One measured external load (OpenSim ExternalForce), e.g. one foot's ground reaction.
       properties:
-        name: {type: string, description: 'Name (default load<i>).'}
+        name: {type: string, minLength: 1, description: 'Name (default load<i>), each load''s its own (a blank name or one of an earlier load: 422 external-loads-data at its name).'}
         applied_to_body: {type: string, description: Body the load acts on (e.g. calcn_r).}
         force_expressed_in_body: {type: string, description: 'Frame of force_N and torque_Nm (default ground).'}
         point_expressed_in_body: {type: string, description: 'Frame of point_m (default ground).'}

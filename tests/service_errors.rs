@@ -391,6 +391,8 @@ fn cases() -> Vec<Case> {
         c("IAA times twice", IAA, with(|v| { v.as_object_mut().unwrap().remove("side"); v["interval"] = json!({"times_s": [0.01, 0.02, 0.01]}); }), 422, "bad-interval", Some("/interval/times_s/2")).says(&["0.01", "twice"]),
         c("IAA times empty", IAA, with(|v| { v.as_object_mut().unwrap().remove("side"); v["interval"] = json!({"times_s": []}); }), 422, "bad-interval", Some("/interval/times_s")).says(&["empty"]),
         c("times twice", IP, with(|v| v["interval"] = json!({"times_s": [0.0, 0.01, 0.01]})), 422, "bad-interval", Some("/interval/times_s/2")).says(&["0.01", "twice"]),
+        c("two loads of one name", IP, with(|v| v["external_loads"]["forces"][1]["name"] = json!("right")), 422, "external-loads-data", Some("/external_loads/forces/1/name")).says(&["right", "earlier"]),
+        c("a load without a name", IP, with(|v| v["external_loads"]["forces"][0]["name"] = json!(" ")), 422, "external-loads-data", Some("/external_loads/forces/0/name")).says(&["no name"]),
         c("group member twice", IP, with(|v| v["groups"] = json!({"custom": {"knee": ["vasti_r", "vasti_r"]}})), 422, "invalid-groups", Some("/groups/custom/knee/1")).says(&["vasti_r", "twice"]),
         c("group without a name", IP, with(|v| v["groups"] = json!({"custom": {"": ["vasti_r"]}})), 422, "invalid-groups", Some("/groups/custom")).says(&["no name"]),
         // input echoed in a problem is cut to an excerpt that says how long it was

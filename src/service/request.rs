@@ -611,6 +611,27 @@ fn external_loads(
     let mut pointers = Vec::new();
     for (i, f) in e.forces.iter().enumerate() {
         let at = format!("/external_loads/forces/{i}");
+        // A load's name names it in the results: two alike would be one.
+        let name_of = |k: usize| {
+            e.forces[k]
+                .name
+                .clone()
+                .unwrap_or_else(|| format!("load{k}"))
+        };
+        let name = name_of(i);
+        if name.trim().is_empty() || (0..i).any(|k| name_of(k) == name) {
+            let what = if name.trim().is_empty() {
+                "has no name".to_string()
+            } else {
+                format!("has the name '{name}' of an earlier load")
+            };
+            return Err(ApiError::invalid(
+                "external-loads-data",
+                format!("external force {i} {what}"),
+                format!("{at}/name"),
+            )
+            .with_hint("give each external force a name of its own (e.g. right, left)"));
+        }
         for (field, body) in [
             ("applied_to_body", Some(&f.applied_to_body)),
             (
