@@ -179,11 +179,8 @@ fn duplicate_actuator_force_column_is_refused() {
 
 #[test]
 fn duplicate_names_in_the_model_are_refused() {
-    let two_coordinates = MODEL.replace(
-        r#"<Coordinate name="theta"><range>-3 3</range></Coordinate>"#,
-        r#"<Coordinate name="theta"><range>-3 3</range></Coordinate>"#,
-    );
-    // A second joint (and body) whose coordinate has the same name.
+    // A second joint (and body) whose coordinate has the same name as the first's.
+    let two_coordinates = MODEL.to_string();
     let two_coordinates = two_coordinates
         .replace(
             "</objects></BodySet>",

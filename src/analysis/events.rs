@@ -153,6 +153,11 @@ pub fn peak_flexion_row(q: &[f64], first: usize, last: usize, flexion: &FlexionS
     best
 }
 
+/// A time in seconds for a message: rounded to the microsecond (0.83, not 0.8300000000000001).
+pub fn secs(t: f64) -> String {
+    format!("{}", (t * 1e6).round() / 1e6)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -167,9 +172,4 @@ mod tests {
         assert_eq!(e.toe_off, vec![0.2]);
         assert_eq!(e.heel_strike, vec![0.7000000000000001]);
     }
-}
-
-/// A time in seconds for a message: rounded to the microsecond (0.83, not 0.8300000000000001).
-pub fn secs(t: f64) -> String {
-    format!("{}", (t * 1e6).round() / 1e6)
 }
