@@ -135,8 +135,8 @@ pub(crate) fn wrap_line(
         }
     }
 
-    let (p11, _) = closest_point_on_line(p1, &P0, &DN);
-    let (p22, _) = closest_point_on_line(p2, &P0, &DN);
+    let p11 = axis_point(p1);
+    let p22 = axis_point(p2);
     let (r1a, r1b, p11_dist) = tangent_candidates(p1, &p11, radius);
     let (r2a, r2b, p22_dist) = tangent_candidates(p2, &p22, radius);
 
@@ -219,7 +219,7 @@ pub(crate) fn wrap_line(
         p1.y + t * (p2.y - p1.y),
         p1.z + t * (p2.z - p1.z),
     );
-    let (axispt, _) = closest_point_on_line(&mpt, &P0, &DN);
+    let axispt = axis_point(&mpt);
     let l1 = unit_or_zero(&(p1 - axispt));
     let l2 = unit_or_zero(&(p2 - axispt));
     let plane_normal = unit_or_zero(&unit_vec(&cross(&l1, &l2)));
@@ -292,8 +292,92 @@ pub(crate) fn wrap_line(
     }
 }
 
+// The helix and its adjustment below are `_make_spiral_path` and `_adjust_tangent_point` with
+// the cylinder frame's constants folded in by hand, so that the restarts of the adjustment (up
+// to 100 per call on a path with several PathWraps, each with two helix samples and two
+// adjustments) cost what they must and no more. Every value is the one OpenSim's code
+// computes, bit for bit (the digest test `bit_identical_sweep` checks it). The shortcuts, each
+// exact in IEEE 754 double arithmetic (round to nearest, no fused operations):
+//
+// * DN = (0, 0, 1) normalised is itself: |DN| = √(0·0 + 0·0 + 1·1) = √1 = 1, and 1/1 = 1,
+//   0·1 = 0, 0/1 = 0; so `normalize_or_zero(DN)` = (DN, 1) and `unit_vec(DN)` = DN.
+// * x·1 = x and x − 0 = x (also for −0, ±∞ and NaN); x + 0 is *not* dropped (−0 + 0 = +0),
+//   nor x·0 (±0 by the sign of x, NaN for ±∞): those stay written out.
+// * The rotation about DN is derived entry by entry below (`helix_point`).
+// * Values of the original that are never used (the other parameters and point of
+//   `intersect_lines`, the parameter of `closest_point_on_line`) are not computed, and the
+//   norm of a vector OpenSim normalises twice is computed once.
+// * The acos of `_adjust_tangent_point` only feed a comparison; they are skipped when its
+//   outcome is certain (`exceeds_tangency_threshold`).
+
+/// `dot(v, DN)` = v.x·0 + v.y·0 + v.z·1, with v.z·1 = v.z.
+#[inline(always)]
+fn dot_dn(v: &V3) -> f64 {
+    v.x * 0.0 + v.y * 0.0 + v.z
+}
+
+/// `closest_point_on_line(pt, line_pt, DN).0` given `normalize_or_zero(pt − line_pt)` =
+/// `(unit, mag)`: t = dot(unit, DN)·mag, and the point line_pt + t·DN = line_pt + (t·0, t·0, t).
+#[inline(always)]
+fn along_dn(line_pt: &V3, unit: &V3, mag: f64) -> V3 {
+    let t = dot_dn(unit) * mag;
+    V3::new(line_pt.x + t * 0.0, line_pt.y + t * 0.0, line_pt.z + t)
+}
+
+/// `closest_point_on_line(r, P0, DN).0`: r − P0 = (r.x − 0, r.y − 0, r.z − (−1)).
+#[inline(always)]
+fn axis_point(r: &V3) -> V3 {
+    let (unit, mag) = normalize_or_zero(&V3::new(r.x, r.y, r.z + 1.0));
+    along_dn(&P0, &unit, mag)
+}
+
+/// `mat_vec(&rotation_about_vector(angle, &DN), r) + scale(rise, &DN)`: the point of the helix.
+///
+/// SimTK's rotation goes through the quaternion q = [c, s·0, s·0, s·1] (c = cos(angle/2),
+/// s = sin(angle/2), negated both when c < 0), so with z = s·0 (±0 with the sign of s):
+/// q0q0 = c², q3q3 = s², q0q3 = c·s, q1q1 = q2q2 = q1q2 = z·z = +0, q1q3 = q2q3 = z·s = +0
+/// (equal signs), q0q1 = q0q2 = c·z = z (c > 0). The entries, each as
+/// `rotation_from_quaternion` evaluates it (c² > 0: the cosine of a double is never 0, nor
+/// below 1e-19 in magnitude, so c² is a positive normal number):
+///
+/// * (0,0) = ((c² + 0) − 0) − s² = c² − s² (c² > 0, so adding or subtracting +0 is exact);
+/// * (1,1) = (c² − 0) + (0 − s²) = c² + (−s²), the same as c² − s² (also for s² = +0);
+/// * (2,2) = (c² − 0) − (0 − s²) = c² + s² (likewise);
+/// * (0,1) = 2·(+0 − c·s) and (1,0) = 2·(+0 + c·s), kept as written;
+/// * (0,2) = 2·(+0 + z), (1,2) = 2·(+0 − z), (2,0) = 2·(+0 − z), (2,1) = 2·(+0 + z): all +0
+///   (+0 + ±0 = +0 − ±0 = +0), and their products with r stay written out.
+///
+/// A NaN angle makes c, s and therefore (0,0), (1,0) and (2,2) NaN: every component is NaN,
+/// as in the original. The sums are SimTK's, left to right; `scale(rise, DN)` is
+/// (rise·0, rise·0, rise).
+#[inline(always)]
+fn helix_point(r: &V3, angle: f64, rise: f64) -> V3 {
+    let mut ca2 = (angle / 2.0).cos();
+    let mut sa2 = (angle / 2.0).sin();
+    if ca2 < 0.0 {
+        ca2 = -ca2;
+        sa2 = -sa2;
+    }
+    let (cc, ss, cs) = (ca2 * ca2, sa2 * sa2, ca2 * sa2);
+    let m00 = cc - ss;
+    let m01 = 2.0 * (0.0 - cs);
+    let m10 = 2.0 * (0.0 + cs);
+    let m22 = cc + ss;
+    V3::new(
+        m00 * r.x + m01 * r.y + 0.0 * r.z + rise * 0.0,
+        m10 * r.x + m00 * r.y + 0.0 * r.z + rise * 0.0,
+        0.0 * r.x + 0.0 * r.y + m22 * r.z + rise,
+    )
+}
+
 /// `_make_spiral_path`: the helix from r1 to r2 (adjusting them when `helix` says so); returns
 /// its length and its surface points.
+///
+/// OpenSim lays the samples out from i = 0 and, at i = 1, adjusts r1 and r2 and restarts when
+/// either moved. Here a restart computes only what the adjustment reads (the helix through the
+/// current r1 and r2, its sample at t = 1/n, and the sample at 1 − t through the adjusted r1);
+/// the samples are laid out once, after the last restart (the sample at i = 0 has no effect on
+/// the restarts, and the one at i = 1 is reused: when no end moved, r1 is unchanged).
 fn make_spiral_path(
     radius: f64,
     p1: &V3,
@@ -303,76 +387,139 @@ fn make_spiral_path(
     r2: &mut V3,
     helix: Helix,
 ) -> (f64, Vec<V3>) {
+    let Helix::Sampled { adjust, display } = helix;
     let sense = if far_side_wrap { -1.0 } else { 1.0 };
     let mut iterations = 0;
-    'restart: loop {
-        let mut points = Vec::new();
-        let (r1a, _) = closest_point_on_line(r1, &P0, &DN);
-        let (r2a, _) = closest_point_on_line(r2, &P0, &DN);
-        let axial_dist = dot(&(r2a - r1a), &DN);
+    loop {
+        let (r1a, r2a) = (axis_point(r1), axis_point(r2));
+        let axial_dist = dot_dn(&(r2a - r1a));
         let uu = *r1 - r1a;
         let vv = *r2 - r2a;
-        let mut theta = dot(&cross(&uu, &vv), &DN).atan2(dot(&uu, &vv));
+        let mut theta = dot_dn(&cross(&uu, &vv)).atan2(dot(&uu, &vv));
         if far_side_wrap {
             theta = two_pi_minus(theta);
         }
         let x = radius * theta;
         let y = axial_dist;
         let wrap_path_length = (x * x + y * y).sqrt();
-
-        let spiral = |r1: &V3, t: f64| -> V3 {
-            let r = rotation_about_vector(sense * t * theta, &DN);
-            mat_vec(&r, r1) + scale(t * axial_dist, &DN)
-        };
-
-        let Helix::Sampled { adjust, display } = helix;
         let n = c_int(wrap_path_length / 0.002).max(1);
-        for i in 0..n {
-            if i >= 2 && !display {
-                break;
+        // The sample i of n: t = i / n (i and n converted to double exactly).
+        let sample = |r1: &V3, t: f64| helix_point(r1, sense * t * theta, t * axial_dist);
+
+        let mut second = None;
+        if n >= 2 && iterations < MAX_ITERATIONS && adjust {
+            let t = 1.0 / n as f64;
+            let wrap_pt = sample(r1, t);
+            let did_adjust_r1 = adjust_tangent_point(p1, r1, &wrap_pt);
+            // OpenSim's lambda reads r1 by reference: the already adjusted r1.
+            let temp_wrap_pt = sample(r1, 1.0 - t);
+            let did_adjust_r2 = adjust_tangent_point(p2, r2, &temp_wrap_pt);
+            if did_adjust_r1 || did_adjust_r2 {
+                iterations += 1;
+                continue;
             }
-            let t = i as f64 / n as f64;
-            let wrap_pt = spiral(r1, t);
-            if i == 1 && iterations < MAX_ITERATIONS && adjust {
-                let did_adjust_r1 = adjust_tangent_point(p1, r1, &wrap_pt);
-                // OpenSim's lambda reads r1 by reference: the already adjusted r1.
-                let temp_wrap_pt = spiral(r1, 1.0 - t);
-                let did_adjust_r2 = adjust_tangent_point(p2, r2, &temp_wrap_pt);
-                if did_adjust_r1 || did_adjust_r2 {
-                    iterations += 1;
-                    continue 'restart;
-                }
-            }
-            if display || i == 0 {
-                points.push(wrap_pt);
-            }
+            second = Some(wrap_pt);
+        }
+
+        // The samples of the final helix: all n when displayed, else only the first.
+        let kept = if display { n as usize } else { 1 };
+        let mut points = Vec::with_capacity(kept.min(4096));
+        // t = 0 / n = +0 (n ≥ 1).
+        points.push(sample(r1, 0.0));
+        for i in 1..kept {
+            points.push(match (i, second) {
+                (1, Some(p)) => p,
+                _ => sample(r1, i as f64 / n as f64),
+            });
         }
         return (wrap_path_length, points);
     }
 }
 
+/// |acos a − acos b| > TANGENCY_THRESHOLD, as `_adjust_tangent_point` computes it
+/// (`(alpha − omega).abs() > threshold` with alpha = acos a, omega = acos b), without the two
+/// acos when the outcome is certain; the acos values are used for nothing else.
+///
+/// For a, b in [−1, 1], with m = max(|a|, |b|), the mean value theorem on acos (whose
+/// derivative −1/√(1 − x²) is at least 1 and at most 1/√(1 − m²) in magnitude between a and
+/// b) bounds the exact difference: |a − b| ≤ |acos a − acos b| ≤ |a − b| / √(1 − m²). The
+/// library's acos is within 1 ulp (≤ 4.5e-16 on [0, π]; glibc documents 1 ulp), the
+/// subtractions and the bound's own arithmetic within a few units of 2⁻⁵³ relative; with
+/// margins of 1e-9 rad (more than 10⁶ times those errors, 6e-7 of the threshold) the computed
+/// `(alpha − omega).abs()` is then certainly above the threshold when |a − b| > threshold +
+/// 1e-9, and certainly not above it when |a − b| < (threshold − 1e-9)·√((1 − m)(1 + m)).
+/// Otherwise (and for arguments outside [−1, 1] or NaN, whose acos is NaN and the comparison
+/// false) the acos are computed as OpenSim does. On the gait models, over 99 % of the calls
+/// are decided by the bounds.
+#[inline(always)]
+fn exceeds_tangency_threshold(a: f64, b: f64) -> bool {
+    const CERTAINLY_ABOVE: f64 = TANGENCY_THRESHOLD + 1e-9;
+    const CERTAINLY_BELOW: f64 = TANGENCY_THRESHOLD - 1e-9;
+    if a >= -1.0 && a <= 1.0 && b >= -1.0 && b <= 1.0 {
+        let d = (a - b).abs();
+        if d > CERTAINLY_ABOVE {
+            return true;
+        }
+        let m = a.abs().max(b.abs());
+        if d < CERTAINLY_BELOW * ((1.0 - m) * (1.0 + m)).sqrt() {
+            return false;
+        }
+    }
+    (a.acos() - b.acos()).abs() > TANGENCY_THRESHOLD
+}
+
 /// `_adjust_tangent_point`: moves r1 when the helix leaves it (towards w1) at an angle to the
 /// axis that differs from that of p→r1 by more than the tangency threshold.
+///
+/// OpenSim normalises r1 − pt1 and w1 − r1 for the angles, and again (as pt1 − r1 and
+/// w1 − r1) for the closest points of the line through r1 along the axis: the norms are the
+/// same (|pt1 − r1| = |r1 − pt1| term by term: (−x)² = x², and a zero difference is +0 either
+/// way), so they are computed once, and w1 − r1's unit vector serves both.
+#[inline(always)]
 fn adjust_tangent_point(pt1: &V3, r1: &mut V3, w1: &V3) -> bool {
-    let pr_vec = unit_or_zero(&(*r1 - pt1));
-    let rw_vec = unit_or_zero(&(w1 - *r1));
-    let alpha = dot(&pr_vec, &DN).acos();
-    let omega = dot(&rw_vec, &DN).acos();
-    if (alpha - omega).abs() > TANGENCY_THRESHOLD {
-        let (p1a, _) = closest_point_on_line(pt1, r1, &DN);
-        let (w1a, _) = closest_point_on_line(w1, r1, &DN);
-        let p1aw1a_int = match intersect_lines(pt1, w1, &p1a, &w1a) {
-            Some((_, _, b, _)) => b,
-            None => NAN3,
-        };
-        *r1 = V3::new(
-            r1.x + 1.5 * (p1aw1a_int.x - r1.x),
-            r1.y + 1.5 * (p1aw1a_int.y - r1.y),
-            r1.z + 1.5 * (p1aw1a_int.z - r1.z),
-        );
-        true
+    let pr = *r1 - pt1;
+    let pr_mag = norm(&pr);
+    let pr_vec = scaled_unit(&pr, pr_mag);
+    let (rw_vec, rw_mag) = normalize_or_zero(&(w1 - *r1));
+    if !exceeds_tangency_threshold(dot_dn(&pr_vec), dot_dn(&rw_vec)) {
+        return false;
+    }
+    // closest_point_on_line(pt1, r1, DN) and closest_point_on_line(w1, r1, DN).
+    let p1a = along_dn(r1, &scaled_unit(&(pt1 - *r1), pr_mag), pr_mag);
+    let w1a = along_dn(r1, &rw_vec, rw_mag);
+    // intersect_lines(pt1, w1, p1a, w1a): only its point on p1a→w1a is used.
+    let (vec1, _) = normalize_or_zero(&(w1 - pt1));
+    let (vec2, _) = normalize_or_zero(&(w1a - p1a));
+    let cross_prod = cross(&vec1, &vec2);
+    let denom = dot(&cross_prod, &cross_prod);
+    let p1aw1a_int = if equal_within_error(denom, 0.0) {
+        NAN3
     } else {
-        false
+        let d = p1a - pt1;
+        let mat = [
+            [d.x, d.y, d.z],
+            [vec1.x, vec1.y, vec1.z],
+            [cross_prod.x, cross_prod.y, cross_prod.z],
+        ];
+        let t = det3(&mat) / denom;
+        p1a + scale(t, &vec2)
+    };
+    *r1 = V3::new(
+        r1.x + 1.5 * (p1aw1a_int.x - r1.x),
+        r1.y + 1.5 * (p1aw1a_int.y - r1.y),
+        r1.z + 1.5 * (p1aw1a_int.z - r1.z),
+    );
+    true
+}
+
+/// `normalize_or_zero(v).0` given `mag` = |v|: v·(1/|v|), or zero when |v| < ε.
+#[inline(always)]
+fn scaled_unit(v: &V3, mag: f64) -> V3 {
+    if mag >= f64::EPSILON {
+        let s = 1.0 / mag;
+        V3::new(v.x * s, v.y * s, v.z * s)
+    } else {
+        V3::zeros()
     }
 }
 
@@ -479,6 +626,10 @@ mod tests {
         fn range(&mut self, lo: f64, hi: f64) -> f64 {
             lo + (hi - lo) * self.unit()
         }
+        /// Heads or tails (the lowest bit).
+        fn coin(&mut self) -> bool {
+            self.next() & 1 == 0
+        }
         fn pick<T: Copy>(&mut self, items: &[T]) -> T {
             items[(self.next() % items.len() as u64) as usize]
         }
@@ -558,7 +709,7 @@ mod tests {
             1 => {
                 let inside = polar(radius * rng.range(0.0, 1.0), phi(rng), z(rng));
                 let other = polar(rho(rng), phi(rng), z(rng));
-                if rng.next() % 2 == 0 {
+                if rng.coin() {
                     (inside, other)
                 } else {
                     (other, inside)
@@ -593,15 +744,11 @@ mod tests {
             6 if length <= 1.0 => {
                 let h = 0.5 * length;
                 let beyond = |rng: &mut Rng| {
-                    let s = if rng.next() % 2 == 0 { 1.0 } else { -1.0 };
+                    let s = if rng.coin() { 1.0 } else { -1.0 };
                     s * rng.range(h, h + 4.0 * radius)
                 };
                 let p1 = polar(rho(rng), phi(rng), beyond(rng));
-                let z2 = if rng.next() % 2 == 0 {
-                    beyond(rng)
-                } else {
-                    z(rng)
-                };
+                let z2 = if rng.coin() { beyond(rng) } else { z(rng) };
                 (p1, polar(rho(rng), phi(rng), z2))
             }
             // Grazing: the segment's distance to the axis close to the radius.
