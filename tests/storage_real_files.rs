@@ -394,14 +394,19 @@ fn states_file_is_radians_and_matches_q() {
 fn simm_ik_file() {
     let Some(trials) = trials() else { return };
     let path = trials.join(IK_2392);
-    // Duplicate labels are refused by default, with where and how to accept them.
-    let e = Storage::read(&path).unwrap_err();
-    assert_eq!(e.line, Some(12));
-    assert_eq!(e.column.as_deref(), Some("ground_force_vx"));
-    assert!(e
+    // Duplicate labels (the GRF columns of the two feet, which no coordinate uses) are kept and
+    // listed, not refused: only a duplicate of a column that is read is refused, where it is.
+    let plain = Storage::read(&path).unwrap();
+    let d = plain
+        .duplicate("ground_force_vx")
+        .expect("ground_force_vx is listed as duplicated");
+    assert!(d.columns.len() >= 2, "{:?}", d.columns);
+    let e = plain.refuse_duplicate(d, "model coordinate");
+    assert!(!e.to_string().contains("rename_duplicate_labels"), "{e}");
+    assert!(!e
         .hint
         .as_deref()
-        .unwrap()
+        .unwrap_or("")
         .contains("rename_duplicate_labels"));
     let options = ParseOptions {
         rename_duplicate_labels: true,

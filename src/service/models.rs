@@ -8,7 +8,7 @@ use std::sync::Arc;
 use serde_json::{json, Value};
 
 use crate::analysis::groups::{anatomical_group, base_name, GroupOverrides, Side};
-use crate::model::{add_actuator_file, parse_osim, Force, Model};
+use crate::model::{parse_osim, Force, Model};
 use crate::Error;
 
 /// Id of the built-in model.
@@ -80,7 +80,9 @@ impl Registry {
                 let a =
                     std::fs::read_to_string(&act).map_err(|e| format!("{}: {e}", act.display()))?;
                 size += a.len();
-                add_actuator_file(&mut m, &a).map_err(|e| format!("{}: {e}", act.display()))?;
+                let source = act.display().to_string();
+                crate::commands::add_actuators(&mut m, &a, &id, &source)
+                    .map_err(|e| e.to_string())?;
             }
             r.models.insert(
                 id.clone(),
@@ -116,7 +118,7 @@ fn valid_id(id: &str) -> bool {
 pub fn parse_inline(osim: &str, actuators: Option<&str>) -> Result<Model, Error> {
     let mut m = parse_osim(osim).map_err(|e| Error::model("model", e))?;
     if let Some(a) = actuators {
-        add_actuator_file(&mut m, a).map_err(|e| Error::model("actuators", e))?;
+        crate::commands::add_actuators(&mut m, a, "model", "actuators")?;
     }
     Ok(m)
 }

@@ -244,8 +244,8 @@ impl Parts {
                 })?;
                 let mut m = (*entry.model).clone();
                 if let Some(a) = self.parts.get("actuators") {
-                    crate::model::add_actuator_file(&mut m, a)
-                        .map_err(|e| lib(Error::model("actuators", e)))?;
+                    crate::commands::add_actuators(&mut m, a, &format!("'{id}'"), "actuators")
+                        .map_err(lib)?;
                 }
                 (id.clone(), m)
             }

@@ -393,8 +393,13 @@ fn resolve_model(
             let mut model = (*entry.model).clone();
             if let Some(a) = &m.actuators_xml {
                 limit("actuator file bytes", a.len(), limits.max_model_bytes, "/model/actuators_xml")?;
-                crate::model::add_actuator_file(&mut model, a)
-                    .map_err(|e| lib(Error::model("/model/actuators_xml", e), ""))?;
+                crate::commands::add_actuators(
+                    &mut model,
+                    a,
+                    &format!("'{id}'"),
+                    "/model/actuators_xml",
+                )
+                .map_err(|e| lib(e, ""))?;
             }
             Ok((id.clone(), model))
         }
@@ -426,7 +431,7 @@ pub fn parse_inline_at(
 ) -> Result<Model, ApiError> {
     let mut m = crate::model::parse_osim(osim).map_err(|e| lib(Error::model(osim_at, e), ""))?;
     if let Some(a) = actuators {
-        crate::model::add_actuator_file(&mut m, a).map_err(|e| lib(Error::model(act_at, e), ""))?;
+        crate::commands::add_actuators(&mut m, a, "inline", act_at).map_err(|e| lib(e, ""))?;
     }
     let _ = parse_inline; // the same as models::parse_inline, with request locations
     Ok(m)
