@@ -314,10 +314,10 @@ fn gait10dof_walk_matches_opensim() {
 /// where both wraps are active:
 /// * that mechanism: our `opensim_length` (the stale sum) equals OpenSim's reported length;
 /// * OpenSim's inconsistency: −dl/dq of that length is far from OpenSim's moment arm;
-/// * ours is consistent: our length is the length of our final path (its tangent points are
-///   OpenSim's final ones, checked in `rajagopal2016_walk_matches_opensim`), and −dl/dq of it
-///   differs from our moment arm only as much as on OpenSim's one-wrap paths (its WrapCylinder
-///   is not length-stationary: up to 7.6e-4 m there).
+/// * ours is consistent: our length is the length of OpenSim's own final path (its points, the
+///   tangent points where its bodies put them, its arcs) to 1e-9 m, which OpenSim's reported
+///   length is not (mm off), and −dl/dq of it differs from our moment arm only as much as on
+///   OpenSim's one-wrap paths (its WrapCylinder is not length-stationary: up to 7.6e-4 m there).
 #[test]
 fn rajagopal2016_two_wrap_paths() {
     use gaitdecomp::dynamics::{update_positions, Data};
@@ -342,6 +342,8 @@ fn rajagopal2016_two_wrap_paths() {
         path_geometry(&model, data, path, q, None, scratch, None)
     };
     let (mut worst_stale, mut worst_opensim_fd, mut worst_ours_fd) = (0.0f64, 0.0f64, 0.0f64);
+    let (mut worst_ours_vs_own, mut least_opensim_vs_own, mut most_opensim_vs_own) =
+        (0.0f64, f64::INFINITY, 0.0f64);
     let mut cases = 0;
     for frame in reference["frames"].as_array().unwrap() {
         let q: Vec<f64> = model
@@ -357,6 +359,50 @@ fn rajagopal2016_two_wrap_paths() {
             let rm = &frame["muscles"][&m];
             worst_stale =
                 worst_stale.max((geo.opensim_length - rm["length_m"].as_f64().unwrap()).abs());
+            // The length of OpenSim's own final path: its current path's points, the tangent
+            // points where its bodies put them (getLocation, last pass) and its arcs. Ours is
+            // that length; OpenSim reports another.
+            let rw = &frame["wraps"][&m];
+            let mut final_path: Vec<(String, nalgebra::Vector3<f64>)> = Vec::new();
+            for name in rw["current_path"].as_array().unwrap() {
+                let name = name.as_str().unwrap();
+                let position = if let Some((object, k)) = name.split_once('#') {
+                    let w = rw["path_wraps"]
+                        .as_array()
+                        .unwrap()
+                        .iter()
+                        .find(|w| w["wrap_object"] == object)
+                        .unwrap();
+                    let p = &w[format!("tangent_point_{k}_in_ground_from_body_location_m")];
+                    nalgebra::Vector3::from_iterator(
+                        p.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()),
+                    )
+                } else {
+                    let point = path.points.iter().find(|p| p.name == name).unwrap();
+                    data.body_origin[point.body] + data.body_rotation[point.body] * point.location
+                };
+                final_path.push((name.to_string(), position));
+            }
+            let mut own = 0.0;
+            for pair in final_path.windows(2) {
+                let (a, b) = (&pair[0], &pair[1]);
+                own += match (a.0.split_once('#'), b.0.split_once('#')) {
+                    (Some((wa, "1")), Some((wb, "2"))) if wa == wb => rw["path_wraps"]
+                        .as_array()
+                        .unwrap()
+                        .iter()
+                        .find(|w| w["wrap_object"] == wa)
+                        .unwrap()["arc_length_m"]
+                        .as_f64()
+                        .unwrap(),
+                    _ => (b.1 - a.1).norm(),
+                };
+            }
+            worst_ours_vs_own = worst_ours_vs_own.max((geo.length - own).abs());
+            least_opensim_vs_own =
+                least_opensim_vs_own.min((rm["length_m"].as_f64().unwrap() - own).abs());
+            most_opensim_vs_own =
+                most_opensim_vs_own.max((rm["length_m"].as_f64().unwrap() - own).abs());
             assert!(
                 (geo.length - geo.opensim_length).abs() > 1e-5,
                 "{m}: expected OpenSim's stale length to differ from the path's"
@@ -405,7 +451,18 @@ fn rajagopal2016_two_wrap_paths() {
         "two-wrap paths, {cases} muscle-coordinate-frames: OpenSim's length vs our stale sum {worst_stale:.2e} m; \
          |−dl/dq − moment arm|: OpenSim {worst_opensim_fd:.2e} m, ours {worst_ours_fd:.2e} m"
     );
+    println!(
+        "length of OpenSim's own final path: ours within {worst_ours_vs_own:.1e} m of it, OpenSim's reported length {least_opensim_vs_own:.1e}–{most_opensim_vs_own:.1e} m off it"
+    );
     assert!(cases > 0);
+    assert!(
+        worst_ours_vs_own < 1e-9,
+        "ours vs the final path: {worst_ours_vs_own:e}"
+    );
+    assert!(
+        least_opensim_vs_own > 1e-5,
+        "OpenSim's reported length is its own path's?"
+    );
     assert!(worst_stale < 1e-9, "stale length {worst_stale:e}");
     assert!(worst_opensim_fd > 1e-3, "OpenSim's inconsistency not seen");
     assert!(worst_ours_fd < 1e-3, "ours: {worst_ours_fd:e}");
