@@ -276,6 +276,15 @@ fn add_point_force(
 /// The length of the current path: straight segments, and each active wrap's arc between its
 /// two tangent points (OpenSim's `calcLengthAfterPathComputation`).
 fn current_length(pts: &[ActivePoint], wraps: &[WrapState]) -> f64 {
+    length_with(pts, wraps, |p| p.position)
+}
+
+/// [`current_length`] with each point placed by `at` (its current or its stale position).
+fn length_with(
+    pts: &[ActivePoint],
+    wraps: &[WrapState],
+    at: impl Fn(&ActivePoint) -> Vector3<f64>,
+) -> f64 {
     let mut length = 0.0;
     for w in pts.windows(2) {
         length += match (w[0].origin, w[1].origin) {
@@ -289,7 +298,7 @@ fn current_length(pts: &[ActivePoint], wraps: &[WrapState]) -> f64 {
                     second: true,
                 },
             ) if a == b => wraps[a].arc_length,
-            _ => (w[1].position - w[0].position).norm(),
+            _ => (at(&w[1]) - at(&w[0])).norm(),
         };
     }
     length
@@ -333,10 +342,6 @@ fn apply_wraps(
     let mut last_length = f64::INFINITY;
     // The stale ground positions of each PathWrap's tangent points (OpenSim's cache).
     let mut stale: Vec<[Option<Vector3<f64>>; 2]> = vec![[None, None]; nw];
-    let stale_position = |p: &ActivePoint, stale: &[[Option<Vector3<f64>>; 2]]| match p.origin {
-        PointOrigin::Tangent { wrap, second } => stale[wrap][second as usize].unwrap_or(p.position),
-        PointOrigin::PathPoint(_) => p.position,
-    };
     for pass in 0..max_passes {
         for (i, &w) in order.iter().enumerate() {
             results[i] = WrapAction::NoWrap;
@@ -470,27 +475,15 @@ fn stale_length(
     wraps: &[WrapState],
     stale: &[[Option<Vector3<f64>>; 2]],
 ) -> f64 {
-    let at = |p: &ActivePoint| match p.origin {
+    length_with(pts, wraps, |p| stale_position(p, stale))
+}
+
+/// Where OpenSim's cache puts a point: a tangent point at its first position of this evaluation.
+fn stale_position(p: &ActivePoint, stale: &[[Option<Vector3<f64>>; 2]]) -> Vector3<f64> {
+    match p.origin {
         PointOrigin::Tangent { wrap, second } => stale[wrap][second as usize].unwrap_or(p.position),
         PointOrigin::PathPoint(_) => p.position,
-    };
-    let mut length = 0.0;
-    for w in pts.windows(2) {
-        length += match (w[0].origin, w[1].origin) {
-            (
-                PointOrigin::Tangent {
-                    wrap: a,
-                    second: false,
-                },
-                PointOrigin::Tangent {
-                    wrap: b,
-                    second: true,
-                },
-            ) if a == b => wraps[a].arc_length,
-            _ => (at(&w[1]) - at(&w[0])).norm(),
-        };
     }
-    length
 }
 
 /// The model wrap object of a path's PathWrap `w`.

@@ -238,7 +238,16 @@ fn wrap(
         WrapShape::Torus {
             inner_radius,
             outer_radius,
-        } => torus::wrap_line(inner_radius, outer_radius, sign, axis, p1, p2, single_wrap, display)
+        } => torus::wrap_line(
+            inner_radius,
+            outer_radius,
+            sign,
+            axis,
+            p1,
+            p2,
+            single_wrap,
+            display,
+        ),
     };
     SegmentWrap {
         action: raw.code,
