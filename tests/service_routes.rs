@@ -706,16 +706,13 @@ fn shared_gait2354_induced_accelerations_json_and_multipart_equal_the_cli() {
     };
     let t = shared.join("opensim/trials/gait2354_walk1");
     let act = t.join("gait2354_CMC_Actuators.xml");
-    let files = TrialFiles {
-        dir: t.clone(),
-        model: shared.join("opensim/models/gait2354_subject01.osim"),
-        q: t.join("subject01_walk1_Kinematics_q.sto"),
-        u: t.join("subject01_walk1_Kinematics_u.sto"),
-        udot: t.join("subject01_walk1_Kinematics_dudt.sto"),
-        forces: Some(t.join("subject01_walk1_Actuation_force.sto")),
-        grf_xml: t.join("subject01_walk1_grf.xml"),
-        grf_mot: t.join("subject01_walk1_grf.mot"),
-    };
+    let files = TrialFiles::shared(
+        &shared,
+        "gait2354_walk1",
+        "gait2354_subject01.osim",
+        "subject01_walk1",
+        "subject01_walk1_grf",
+    );
     let cli = cli_on_files(
         "iaa",
         &files,
@@ -953,17 +950,13 @@ fn shared_rajagopal_trial_inline_and_registered_equal_the_cli() {
     let Some(shared) = common::shared_dir() else {
         return;
     };
-    let t = shared.join("opensim/trials/rajagopal2016_walk");
-    let files = TrialFiles {
-        dir: t.clone(),
-        model: shared.join("opensim/models/Rajagopal2016.osim"),
-        q: t.join("rajagopal2016_walk_Kinematics_q.sto"),
-        u: t.join("rajagopal2016_walk_Kinematics_u.sto"),
-        udot: t.join("rajagopal2016_walk_Kinematics_dudt.sto"),
-        forces: Some(t.join("rajagopal2016_walk_Actuation_force.sto")),
-        grf_xml: t.join("grf_walk.xml"),
-        grf_mot: t.join("grf_walk.mot"),
-    };
+    let files = TrialFiles::shared(
+        &shared,
+        "rajagopal2016_walk",
+        "Rajagopal2016.osim",
+        "rajagopal2016_walk",
+        "grf_walk",
+    );
     let cli = cli_analyze(
         &files,
         &["--side", "r", "--events", "toe-off,peak-knee-flexion"],
@@ -1011,16 +1004,13 @@ fn multipart_uploads_of_several_megabytes_are_read() {
         return;
     };
     let t = shared.join("opensim/trials/gait2392_walk1");
-    let files = TrialFiles {
-        dir: t.clone(),
-        model: shared.join("opensim/models/gait2392_subject01.osim"),
-        q: t.join("subject01_walk1_Kinematics_q.sto"),
-        u: t.join("subject01_walk1_Kinematics_u.sto"),
-        udot: t.join("subject01_walk1_Kinematics_dudt.sto"),
-        forces: Some(t.join("subject01_walk1_Actuation_force.sto")),
-        grf_xml: t.join("subject01_walk1_grf.xml"),
-        grf_mot: t.join("subject01_walk1_grf.mot"),
-    };
+    let files = TrialFiles::shared(
+        &shared,
+        "gait2392_walk1",
+        "gait2392_subject01.osim",
+        "subject01_walk1",
+        "subject01_walk1_grf",
+    );
     let act = t.join("gait2392_CMC_Actuators.xml");
     let size: u64 = [
         &files.model,

@@ -216,6 +216,23 @@ pub struct TrialFiles {
 }
 
 impl TrialFiles {
+    /// A trial of `../shared/opensim` by its CMC-style file names: `<prefix>_Kinematics_{q,u,dudt}.sto`,
+    /// `<prefix>_Actuation_force.sto`, `<grf>.xml` and `<grf>.mot` in `trials/<trial>`, the model in
+    /// `models/<model>`.
+    pub fn shared(shared: &Path, trial: &str, model: &str, prefix: &str, grf: &str) -> TrialFiles {
+        let t = shared.join("opensim/trials").join(trial);
+        TrialFiles {
+            dir: t.clone(),
+            model: shared.join("opensim/models").join(model),
+            q: t.join(format!("{prefix}_Kinematics_q.sto")),
+            u: t.join(format!("{prefix}_Kinematics_u.sto")),
+            udot: t.join(format!("{prefix}_Kinematics_dudt.sto")),
+            forces: Some(t.join(format!("{prefix}_Actuation_force.sto"))),
+            grf_xml: t.join(format!("{grf}.xml")),
+            grf_mot: t.join(format!("{grf}.mot")),
+        }
+    }
+
     /// The same without speeds and accelerations (empty paths): derived from q.
     pub fn without_rates(&self) -> TrialFiles {
         TrialFiles {
