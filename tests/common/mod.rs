@@ -1,6 +1,8 @@
 //! Helpers shared by the integration tests.
 #![allow(dead_code)]
 
+pub mod pendulum;
+
 use std::path::PathBuf;
 
 /// The shared test-data folder `../shared` (relative to the repository root), read in place.
