@@ -5,61 +5,9 @@ mod common;
 
 use std::path::Path;
 
+use common::primitives::{dict_diff, max_abs_diff, multi_wrap_muscles, nums};
 use gaitdecomp::commands::evaluate::{run, EvaluateArgs};
 use serde_json::Value;
-
-fn nums(v: &Value) -> Vec<f64> {
-    match v {
-        Value::Number(n) => vec![n.as_f64().unwrap()],
-        Value::Array(a) => a.iter().flat_map(nums).collect(),
-        _ => panic!("not numeric: {v}"),
-    }
-}
-
-fn max_abs_diff(a: &Value, b: &Value) -> f64 {
-    let (x, y) = (nums(a), nums(b));
-    assert_eq!(x.len(), y.len());
-    x.iter()
-        .zip(&y)
-        .map(|(p, q)| (p - q).abs())
-        .fold(0.0, f64::max)
-}
-
-/// Compares dicts keyed by name; keys missing on one side count as 0 (moment arms are listed
-/// only above 1e-9 m on both sides).
-fn dict_diff(a: &Value, b: &Value) -> f64 {
-    let (a, b) = (a.as_object().unwrap(), b.as_object().unwrap());
-    let mut worst: f64 = 0.0;
-    for k in a.keys().chain(b.keys()) {
-        let x = a.get(k).and_then(Value::as_f64).unwrap_or(0.0);
-        let y = b.get(k).and_then(Value::as_f64).unwrap_or(0.0);
-        worst = worst.max((x - y).abs());
-    }
-    worst
-}
-
-/// Muscles whose path has two or more active wraps at a reference frame: there OpenSim's own
-/// length and moment arms are not self-consistent (../shared/reference/README.md, "Path
-/// wrapping"), so they are checked apart (tangent points here, consistency in
-/// `rajagopal2016_two_wrap_paths`).
-fn multi_wrap_muscles(frame: &Value) -> Vec<String> {
-    let Some(wraps) = frame["wraps"].as_object() else {
-        return Vec::new();
-    };
-    wraps
-        .iter()
-        .filter(|(_, w)| {
-            w["path_wraps"]
-                .as_array()
-                .unwrap()
-                .iter()
-                .filter(|p| p["active"].as_bool().unwrap())
-                .count()
-                > 1
-        })
-        .map(|(m, _)| m.clone())
-        .collect()
-}
 
 fn check_trial(shared: &Path, trial: &str, model: &str, prefix: &str) {
     let reference: Value = serde_json::from_str(

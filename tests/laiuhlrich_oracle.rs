@@ -10,9 +10,12 @@
 //! Reads only files under tests/data (no OpenSim, no network). Worst deviations per quantity:
 //! `cargo test --release --test laiuhlrich_oracle -- --nocapture`.
 
+mod common;
+
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 
+use common::primitives::{dict_diff, max_abs_diff, multi_wrap_muscles, nums};
 use gaitdecomp::commands::evaluate::{run, EvaluateArgs};
 use serde_json::Value;
 
@@ -24,38 +27,6 @@ fn data(file: &str) -> PathBuf {
     .join(file)
 }
 
-fn nums(v: &Value) -> Vec<f64> {
-    match v {
-        Value::Number(n) => vec![n.as_f64().unwrap()],
-        Value::Array(a) => a.iter().flat_map(nums).collect(),
-        _ => panic!("not numeric: {v}"),
-    }
-}
-
-/// Max |a − b| over two equally shaped numeric values (a missing side fails).
-fn max_abs_diff(a: &Value, b: &Value) -> f64 {
-    let (x, y) = (nums(a), nums(b));
-    assert_eq!(x.len(), y.len(), "shapes differ: {a} vs {b}");
-    x.iter()
-        .zip(&y)
-        .map(|(p, q)| (p - q).abs())
-        .fold(0.0, f64::max)
-}
-
-/// Max |a − b| over dicts keyed by name; a key missing on one side counts as 0 (moment arms and
-/// generalized forces per unit tension are listed only above 1e-9 m on both sides).
-fn dict_diff(a: &Value, b: &Value) -> f64 {
-    let (a, b) = (a.as_object().unwrap(), b.as_object().unwrap());
-    a.keys()
-        .chain(b.keys())
-        .map(|k| {
-            let x = a.get(k).and_then(Value::as_f64).unwrap_or(0.0);
-            let y = b.get(k).and_then(Value::as_f64).unwrap_or(0.0);
-            (x - y).abs()
-        })
-        .fold(0.0, f64::max)
-}
-
 /// `dict_diff` divided by max(1, max |oracle value|): the generalized forces' relative scale.
 fn rel_dict_diff(ours: &Value, oracle: &Value) -> f64 {
     let scale = oracle
@@ -65,32 +36,6 @@ fn rel_dict_diff(ours: &Value, oracle: &Value) -> f64 {
         .map(|v| v.as_f64().unwrap().abs())
         .fold(1.0, f64::max);
     dict_diff(ours, oracle) / scale
-}
-
-/// Muscles with two or more active PathWraps at an oracle frame (LaiUhlrich's gastrocnemii, over
-/// `Gas*_at_condyles` and `Gas*_at_shank`). There OpenSim's length, lengthening speed and
-/// moment arms are not those of its own final path: with ≥ 2 wraps
-/// `GeometryPath::applyWrapObjects` iterates, and `PathWrapPoint::setLocation` does not
-/// invalidate the ground positions the first pass cached, so the length sums first-pass
-/// positions and the force directions use them too (the header of
-/// tools/oracle/compare_primitives.py; ../shared/reference/README.md, "Path wrapping"). Those muscle-frames are compared by wrap activity, tangent points and arc lengths
-/// only (and their length against gaitdecomp's `opensim_length`, the stale sum, below).
-fn multi_wrap_muscles(frame: &Value) -> Vec<String> {
-    frame["wraps"]
-        .as_object()
-        .unwrap()
-        .iter()
-        .filter(|(_, w)| {
-            w["path_wraps"]
-                .as_array()
-                .unwrap()
-                .iter()
-                .filter(|p| p["active"].as_bool().unwrap())
-                .count()
-                > 1
-        })
-        .map(|(m, _)| m.clone())
-        .collect()
 }
 
 fn tolerance(quantity: &str) -> f64 {

@@ -2,6 +2,7 @@
 #![allow(dead_code)]
 
 pub mod pendulum;
+pub mod primitives;
 
 use std::path::PathBuf;
 
