@@ -29,6 +29,16 @@ const LOCK: usize = usize::MAX;
 /// couplers) have a `foot` of at least this: no reaction on any foot.
 const COUPLER: usize = usize::MAX - 1;
 
+/// The model's own constraints at a frame state, which hold in every contributor's solve beside
+/// the feet's: locked coordinates and enforced couplers.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct ModelConstraints {
+    /// Locked coordinates (one row u̇_k = 0 each).
+    pub locked: Vec<usize>,
+    /// The enforced couplers' rows at the frame state.
+    pub couplers: Vec<CouplerRow>,
+}
+
 /// The enforced constraint rows of a frame, factored for repeated solves.
 #[derive(Debug, Clone, Default)]
 pub(crate) struct ConstraintSystem {
@@ -68,16 +78,13 @@ pub(crate) struct Response {
 }
 
 impl ConstraintSystem {
-    /// Refills the system with the enforced equations of `feet`, the `locked` coordinates and
-    /// the `couplers` at the state of `d`. `vel_acc`: each body's velocity-only spatial
-    /// acceleration.
-    #[allow(clippy::too_many_arguments)]
+    /// Refills the system with the enforced equations of `feet` and the model's own constraints
+    /// at the state of `d`. `vel_acc`: each body's velocity-only spatial acceleration.
     pub fn build(
         &mut self,
         d: &Data,
         feet: &[FootContact],
-        locked: &[usize],
-        couplers: &[CouplerRow],
+        model: &ModelConstraints,
         vel_acc: &[Motion],
         minv: &DMatrix<f64>,
         time: f64,
@@ -105,7 +112,7 @@ impl ConstraintSystem {
                 }
             }
         }
-        for &k in locked {
+        for &k in &model.locked {
             let start = self.g.len();
             self.g.resize(start + n, 0.0);
             self.g[start + k] = 1.0;
@@ -113,7 +120,7 @@ impl ConstraintSystem {
             self.bias.push(0.0);
         }
         // u̇_dep − a·u̇_ind = s·f″·u_ind², i.e. G·u̇ = −b with b = −s·f″·u_ind².
-        for c in couplers {
+        for c in &model.couplers {
             let start = self.g.len();
             self.g.resize(start + n, 0.0);
             self.g[start + c.dependent] = 1.0;

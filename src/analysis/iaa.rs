@@ -4,7 +4,7 @@
 
 use nalgebra::{DMatrix, DVector, Vector3};
 
-use crate::analysis::constraint_system::{ConstraintSystem, Response};
+use crate::analysis::constraint_system::{ConstraintSystem, ModelConstraints, Response};
 use crate::analysis::contact::{ContactModel, Equation, SwitchRule};
 use crate::analysis::generalized_forces::{
     actuator_columns, actuator_coordinates, external_load_force,
@@ -15,7 +15,6 @@ use crate::dynamics::spatial::{angular, linear, Motion};
 use crate::dynamics::{self, Data};
 use crate::error::InputError;
 use crate::geometry::PathScratch;
-use crate::model::constraint::CouplerRow;
 use crate::model::Model;
 use crate::trial::AppliedLoad;
 
@@ -130,10 +129,8 @@ pub struct IaaSolver<'m> {
     velocity: DVector<f64>,
     external: Vec<f64>,
     vel_acc: Vec<Motion>,
-    /// Locked coordinates (one lock row each).
-    locked: Vec<usize>,
-    /// The enforced couplers' rows at the prepared frame state.
-    couplers: Vec<CouplerRow>,
+    /// Locks and couplers; the couplers' rows at the prepared frame state.
+    constraints: ModelConstraints,
     /// For each actuator, the coordinates its generalized force can reach.
     actuator_coordinates: Vec<Vec<usize>>,
     minv: DMatrix<f64>,
@@ -192,8 +189,10 @@ impl<'m> IaaSolver<'m> {
             velocity: DVector::zeros(n),
             external: vec![0.0; n],
             vel_acc: vec![Motion::zeros(); model.bodies.len()],
-            locked: (0..n).filter(|&k| model.coordinates[k].locked).collect(),
-            couplers: Vec::new(),
+            constraints: ModelConstraints {
+                locked: (0..n).filter(|&k| model.coordinates[k].locked).collect(),
+                couplers: Vec::new(),
+            },
             minv: DMatrix::zeros(n, n),
             sparse: SparseColumns::default(),
             system: ConstraintSystem::default(),
@@ -269,7 +268,9 @@ impl<'m> IaaSolver<'m> {
             self.gravity.copy_from(&other.gravity);
             self.vel_acc.copy_from_slice(&other.vel_acc);
             self.minv.copy_from(&other.minv);
-            self.couplers.clone_from(&other.couplers);
+            self.constraints
+                .couplers
+                .clone_from(&other.constraints.couplers);
             self.state.clone_from(&other.state);
         } else {
             self.prepare(input.q, input.u, time)?;
@@ -295,9 +296,9 @@ impl<'m> IaaSolver<'m> {
             )
             .with_hint("check the model's masses and inertias")
         })?;
-        self.couplers.clear();
-        self.couplers
-            .extend(m.enforced_couplers().map(|c| c.row(q, u)));
+        let couplers = &mut self.constraints.couplers;
+        couplers.clear();
+        couplers.extend(m.enforced_couplers().map(|c| c.row(q, u)));
         self.state.extend(q.iter().chain(u).map(|x| x.to_bits()));
         Ok(())
     }
@@ -410,15 +411,7 @@ impl<'m> IaaSolver<'m> {
         // The active set: OpenSim's unilateral conditions on the total solution, foot by foot,
         // re-solving after each foot. A system is rebuilt only when the set has changed.
         let sys = &mut self.system;
-        sys.build(
-            d,
-            &feet,
-            &self.locked,
-            &self.couplers,
-            &self.vel_acc,
-            minv,
-            time,
-        )?;
+        sys.build(d, &feet, &self.constraints, &self.vel_acc, minv, time)?;
         if self.settings.model == ContactModel::Rolling {
             for f in 0..feet.len() {
                 if !feet[f].active {
@@ -448,15 +441,7 @@ impl<'m> IaaSolver<'m> {
                     e.1 = on[i];
                 }
                 if changed {
-                    sys.build(
-                        d,
-                        &feet,
-                        &self.locked,
-                        &self.couplers,
-                        &self.vel_acc,
-                        minv,
-                        time,
-                    )?;
+                    sys.build(d, &feet, &self.constraints, &self.vel_acc, minv, time)?;
                 }
             }
         }
