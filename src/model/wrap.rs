@@ -42,6 +42,26 @@ pub enum Quadrant {
     },
 }
 
+impl Quadrant {
+    /// OpenSim's `quadrant` property (`WrapObject::extendFinalizeFromProperties`): `all`/`ALL`/`All`
+    /// or `Unassigned` (the default), `x`/`+x`/`X`/`+X`, `-x`/`-X`, and the same for y and z.
+    pub fn parse(text: &str) -> Result<Quadrant, String> {
+        let half = |axis, positive| Ok(Quadrant::Half { axis, positive });
+        match text.trim() {
+            "all" | "ALL" | "All" | "Unassigned" => Ok(Quadrant::All),
+            "x" | "+x" | "X" | "+X" => half(0, true),
+            "-x" | "-X" => half(0, false),
+            "y" | "+y" | "Y" | "+Y" => half(1, true),
+            "-y" | "-Y" => half(1, false),
+            "z" | "+z" | "Z" | "+Z" => half(2, true),
+            "-z" | "-Z" => half(2, false),
+            other => Err(format!(
+                "quadrant '{other}' is not one of all, +x, -x, +y, -y, +z, -z"
+            )),
+        }
+    }
+}
+
 /// A wrap object fixed to a body.
 #[derive(Debug, Clone, PartialEq)]
 pub struct WrapObject {
@@ -166,7 +186,7 @@ pub fn wrap_object_from_xml(node: roxmltree::Node, body: usize) -> Result<WrapOb
     };
     let quadrant = match xml::child(node, "quadrant") {
         Some(q) if !xml::text(q).is_empty() => {
-            crate::geometry::wrap::parse_quadrant(xml::text(q)).map_err(|e| invalid(q, e))?
+            Quadrant::parse(xml::text(q)).map_err(|e| invalid(q, e))?
         }
         _ => Quadrant::All,
     };

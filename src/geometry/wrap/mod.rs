@@ -150,24 +150,6 @@ pub(crate) fn sign_and_axis(q: Quadrant) -> (i32, usize) {
     }
 }
 
-/// OpenSim's `quadrant` property (`WrapObject::extendFinalizeFromProperties`): `all`/`ALL`/`All`
-/// or `Unassigned` (the default), `x`/`+x`/`X`/`+X`, `-x`/`-X`, and the same for y and z.
-pub fn parse_quadrant(text: &str) -> Result<Quadrant, String> {
-    let half = |axis, positive| Ok(Quadrant::Half { axis, positive });
-    match text.trim() {
-        "all" | "ALL" | "All" | "Unassigned" => Ok(Quadrant::All),
-        "x" | "+x" | "X" | "+X" => half(0, true),
-        "-x" | "-X" => half(0, false),
-        "y" | "+y" | "Y" | "+Y" => half(1, true),
-        "-y" | "-Y" => half(1, false),
-        "z" | "+z" | "Z" | "+Z" => half(2, true),
-        "-z" | "-Z" => half(2, false),
-        other => Err(format!(
-            "quadrant '{other}' is not one of all, +x, -x, +y, -y, +z, -z"
-        )),
-    }
-}
-
 /// Wraps the segment p1→p2 (in the wrap object's frame) over `object`, on a path with a single
 /// PathWrap (see the module documentation); `method` matters for ellipsoids only.
 pub fn wrap_segment(
@@ -307,23 +289,23 @@ mod tests {
 
     #[test]
     fn quadrants_parse_as_opensim() {
-        assert_eq!(parse_quadrant("Unassigned"), Ok(Quadrant::All));
-        assert_eq!(parse_quadrant(" all "), Ok(Quadrant::All));
+        assert_eq!(Quadrant::parse("Unassigned"), Ok(Quadrant::All));
+        assert_eq!(Quadrant::parse(" all "), Ok(Quadrant::All));
         assert_eq!(
-            parse_quadrant("+Y"),
+            Quadrant::parse("+Y"),
             Ok(Quadrant::Half {
                 axis: 1,
                 positive: true
             })
         );
         assert_eq!(
-            parse_quadrant("-z"),
+            Quadrant::parse("-z"),
             Ok(Quadrant::Half {
                 axis: 2,
                 positive: false
             })
         );
-        assert!(parse_quadrant("xy").is_err());
+        assert!(Quadrant::parse("xy").is_err());
     }
 
     #[test]
