@@ -2,6 +2,9 @@
 //! taking the first's frame state (kinematics, mass matrix, M⁻¹): each run must be what it is
 //! alone, bit for bit. On the built-in model's swing fixture (weld contact) and, with
 //! ../shared, the gait2354 swing (rolling contact, active set switching).
+//!
+//! The threads take the frames from one queue, in whatever order they get to them: a run must
+//! not change by a bit with the thread count (the Rajagopal swing: wrapping, couplers, locks).
 
 mod common;
 
@@ -93,4 +96,35 @@ fn paired_runs_equal_the_runs_alone_bit_for_bit() {
         1.19,
     );
     println!("gait2354 swing: {n} frames, paired = alone");
+}
+
+#[test]
+fn the_thread_count_changes_no_bit() {
+    let Some(shared) = common::shared_dir() else {
+        return;
+    };
+    let t = shared.join("opensim/trials/rajagopal2016_walk");
+    let args = IaaArgs {
+        model: shared.join("opensim/models/Rajagopal2016.osim"),
+        kinematics: t.join("rajagopal2016_walk_Kinematics_q.sto"),
+        speeds: Some(t.join("rajagopal2016_walk_Kinematics_u.sto")),
+        accelerations: Some(t.join("rajagopal2016_walk_Kinematics_dudt.sto")),
+        external_loads: t.join("grf_walk.xml"),
+        ..IaaArgs::default()
+    };
+    let inputs = read_inputs(&args).unwrap();
+    let rows = select_rows(&inputs.kinematics, Some(0.99), Some(1.16), &[]).unwrap();
+    let forces = Storage::read(&t.join("rajagopal2016_walk_Actuation_force.sto")).unwrap();
+    let problem = problem_for_rows(&inputs, rows, Some(&forces), false).unwrap();
+    let one = run_problem_parallel(&problem, 1).unwrap();
+    assert_eq!(one.frames.len(), 18);
+    for threads in [2, 3, 7] {
+        let run = run_problem_parallel(&problem, threads).unwrap();
+        assert_eq!(run.contributors, one.contributors);
+        assert!(
+            bits(&run) == bits(&one),
+            "the Rajagopal swing differs on {threads} threads"
+        );
+    }
+    println!("rajagopal2016 swing: 18 frames, the same bits on 1, 2, 3 and 7 threads");
 }

@@ -542,8 +542,8 @@ struct FrameOut {
     actuator_generalized_force: DVector<f64>,
 }
 
-/// One solver's share of a run: the contributor names and its frames.
-type RangeOut = (Vec<String>, Vec<FrameOut>);
+/// One solver's share of a run: the contributor names and its frames, each with its index.
+type RangeOut = (Vec<String>, Vec<(usize, FrameOut)>);
 
 fn solver_for(problem: &IaaProblem) -> Result<IaaSolver<'_>, Error> {
     Ok(IaaSolver::new(
@@ -597,17 +597,19 @@ fn solve_frame(
     })
 }
 
-/// Solves the rows `range` with one solver.
-fn solve_range(problem: &IaaProblem, range: std::ops::Range<usize>) -> Result<RangeOut, Error> {
-    let mut solver = solver_for(problem)?;
+/// Solves the rows `frames` hands out, with one solver.
+fn solve_range(problem: &IaaProblem, frames: &FrameQueue) -> Result<RangeOut, FrameError> {
+    let mut solver = solver_for(problem).map_err(|e| (0, e))?;
     let mut poses = load_poses(problem);
-    let frames = range
-        .map(|i| {
-            let loads = frame_loads(problem, &mut poses, solver.data(), problem.rows[i]);
-            solve_frame(problem, &mut solver, loads, i, None)
-        })
-        .collect::<Result<_, _>>()?;
-    Ok((contributor_names(&solver), frames))
+    let mut out = Vec::new();
+    while let Some(i) = frames.next() {
+        let loads = frame_loads(problem, &mut poses, solver.data(), problem.rows[i]);
+        out.push((
+            i,
+            solve_frame(problem, &mut solver, loads, i, None).map_err(|e| (i, e))?,
+        ));
+    }
+    Ok((contributor_names(&solver), out))
 }
 
 /// Solves the rows `range` of two problems on the same rows of the same kinematics (the
@@ -616,18 +618,18 @@ fn solve_range(problem: &IaaProblem, range: std::ops::Range<usize>) -> Result<Ra
 fn solve_range_pair(
     a: &IaaProblem,
     b: &IaaProblem,
-    range: std::ops::Range<usize>,
-) -> Result<(RangeOut, RangeOut), Error> {
-    let (mut sa, mut sb) = (solver_for(a)?, solver_for(b)?);
+    frames: &FrameQueue,
+) -> Result<(RangeOut, RangeOut), FrameError> {
+    let (mut sa, mut sb) = (
+        solver_for(a).map_err(|e| (0, e))?,
+        solver_for(b).map_err(|e| (0, e))?,
+    );
     let same_state = sb.has_dynamics_of(&sa);
     // One set of load splines (shared by `problem_sharing_loads`): evaluated once a frame.
     let same_loads = Arc::ptr_eq(&a.loads, &b.loads);
     let (mut pa, mut pb) = (load_poses(a), load_poses(b));
-    let (mut fa, mut fb) = (
-        Vec::with_capacity(range.len()),
-        Vec::with_capacity(range.len()),
-    );
-    for i in range {
+    let (mut fa, mut fb) = (Vec::new(), Vec::new());
+    while let Some(i) = frames.next() {
         let r = a.rows[i];
         let loads_a = frame_loads(a, &mut pa, sa.data(), r);
         let loads_b = if same_loads {
@@ -635,44 +637,88 @@ fn solve_range_pair(
         } else {
             frame_loads(b, &mut pb, sb.data(), r)
         };
-        fa.push(solve_frame(a, &mut sa, loads_a, i, None)?);
-        fb.push(solve_frame(
-            b,
-            &mut sb,
-            loads_b,
-            i,
-            same_state.then_some(&sa),
-        )?);
+        let frame_a = solve_frame(a, &mut sa, loads_a, i, None).map_err(|e| (i, e))?;
+        fa.push((i, frame_a));
+        let frame_b =
+            solve_frame(b, &mut sb, loads_b, i, same_state.then_some(&sa)).map_err(|e| (i, e))?;
+        fb.push((i, frame_b));
     }
     Ok(((contributor_names(&sa), fa), (contributor_names(&sb), fb)))
 }
 
-/// `solve(range)` over the frames `0..n` split into contiguous ranges, one per thread (each
-/// with its own solvers and workspaces; the models are shared); the parts in frame order.
+/// The frames `0..n`, handed out one at a time to whichever thread asks next: frames differ
+/// in cost (how many paths wrap, and how often their tangent points are refined), so fixed
+/// shares would leave a thread idle while the other finishes.
+struct FrameQueue {
+    next: std::sync::atomic::AtomicUsize,
+    n: usize,
+}
+
+impl FrameQueue {
+    fn new(n: usize) -> Self {
+        FrameQueue {
+            next: std::sync::atomic::AtomicUsize::new(0),
+            n,
+        }
+    }
+
+    fn next(&self) -> Option<usize> {
+        let i = self.next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        (i < self.n).then_some(i)
+    }
+}
+
+/// An error and the frame it arose at.
+type FrameError = (usize, Error);
+
+/// `solve(queue)` on `threads` threads sharing one queue of the frames `0..n` (each thread
+/// with its own solvers and workspaces; the models are shared). A frame's result does not
+/// depend on the thread or the order: each is solved from its own inputs alone. On failure,
+/// the error of the first failing frame, as on one thread: frames are handed out in order,
+/// so every frame before the first failure was solved by some thread.
 fn in_threads<T: Send>(
     n: usize,
     threads: usize,
-    solve: impl Fn(std::ops::Range<usize>) -> Result<T, Error> + Sync,
+    solve: impl Fn(&FrameQueue) -> Result<T, FrameError> + Sync,
 ) -> Result<Vec<T>, Error> {
     let threads = threads.clamp(1, n.max(1));
+    let queue = FrameQueue::new(n);
     if threads == 1 {
-        return Ok(vec![solve(0..n)?]);
+        return solve(&queue).map(|t| vec![t]).map_err(|(_, e)| e);
     }
-    let chunk = n.div_ceil(threads);
-    let solve = &solve;
-    std::thread::scope(|s| {
+    let (solve, queue) = (&solve, &queue);
+    let results: Vec<Result<T, FrameError>> = std::thread::scope(|s| {
         let handles: Vec<_> = (0..threads)
-            .map(|t| s.spawn(move || solve((t * chunk).min(n)..((t + 1) * chunk).min(n))))
+            .map(|_| s.spawn(move || solve(queue)))
             .collect();
         handles
             .into_iter()
             .map(|h| {
                 h.join().unwrap_or_else(|_| {
-                    Err(InputError::new("internal-error", "an analysis thread panicked").into())
+                    Err((
+                        0,
+                        InputError::new("internal-error", "an analysis thread panicked").into(),
+                    ))
                 })
             })
             .collect()
-    })
+    });
+    let mut parts = Vec::with_capacity(threads);
+    let mut first_error: Option<FrameError> = None;
+    for r in results {
+        match r {
+            Ok(t) => parts.push(t),
+            Err((i, e)) => {
+                if first_error.as_ref().is_none_or(|(j, _)| i < *j) {
+                    first_error = Some((i, e));
+                }
+            }
+        }
+    }
+    match first_error {
+        Some((_, e)) => Err(e),
+        None => Ok(parts),
+    }
 }
 
 /// The parts of a run, in frame order, as one run.
@@ -685,16 +731,19 @@ fn collect_run(parts: Vec<RangeOut>, n: usize) -> IaaRun {
         inverse_dynamics: Vec::with_capacity(n),
         actuator_generalized_force: vec![],
     };
-    for (names, frames) in parts {
+    let mut frames: Vec<(usize, FrameOut)> = Vec::with_capacity(n);
+    for (names, part) in parts {
         run.contributors = names;
-        for f in frames {
-            run.frames.push(f.frame);
-            run.inverse_dynamics.push(f.inverse_dynamics);
-            run.loads.push(f.loads);
-            run.load_norms.push(f.norms);
-            run.actuator_generalized_force
-                .push(f.actuator_generalized_force);
-        }
+        frames.extend(part);
+    }
+    frames.sort_unstable_by_key(|(i, _)| *i);
+    for (_, f) in frames {
+        run.frames.push(f.frame);
+        run.inverse_dynamics.push(f.inverse_dynamics);
+        run.loads.push(f.loads);
+        run.load_norms.push(f.norms);
+        run.actuator_generalized_force
+            .push(f.actuator_generalized_force);
     }
     run
 }

@@ -73,6 +73,49 @@ pub struct PathScratch {
     points: Vec<ActivePoint>,
     /// Per PathWrap of the last path computed.
     wraps: Vec<WrapState>,
+    /// The passes of the path being computed (see [`WrapPasses`]).
+    passes: WrapPasses,
+}
+
+/// What `apply_wraps` keeps while it makes its passes over one path.
+#[derive(Debug, Clone, Default)]
+struct WrapPasses {
+    /// The PathWraps in the order of the passes.
+    order: Vec<usize>,
+    /// Per position in `order`: the action of the last segment wrapped in this pass.
+    results: Vec<WrapAction>,
+    /// The stale ground positions of each PathWrap's tangent points (OpenSim's cache).
+    stale: Vec<[Option<Vector3<f64>>; 2]>,
+    /// The segments wrapped so far in this evaluation: (PathWrap, the end points' bits in the
+    /// wrap frame, the result). A wrap is a pure function of its PathWrap and its two end
+    /// points, and the passes often wrap a segment they wrapped before (a later pass starts
+    /// from tangent points that did not move): such a segment takes its earlier result, bit
+    /// for bit what computing it again would give.
+    memo: Vec<(usize, [u64; 6], SegmentWrap)>,
+}
+
+impl WrapPasses {
+    fn start(&mut self, nw: usize) {
+        self.order.clear();
+        self.order.extend(0..nw);
+        self.results.clear();
+        self.results.resize(nw, WrapAction::NoWrap);
+        self.stale.clear();
+        self.stale.resize(nw, [None, None]);
+        self.memo.clear();
+    }
+}
+
+/// The bits of a segment's two end points: the key of [`WrapPasses::memo`].
+fn segment_bits(p1: &Vector3<f64>, p2: &Vector3<f64>) -> [u64; 6] {
+    [
+        p1.x.to_bits(),
+        p1.y.to_bits(),
+        p1.z.to_bits(),
+        p2.x.to_bits(),
+        p2.y.to_bits(),
+        p2.z.to_bits(),
+    ]
 }
 
 impl PathScratch {
@@ -80,6 +123,7 @@ impl PathScratch {
         PathScratch {
             points: Vec::with_capacity(16),
             wraps: Vec::new(),
+            passes: WrapPasses::default(),
         }
     }
 
@@ -336,14 +380,14 @@ fn apply_wraps(
     let nw = path.wraps.len();
     scratch.wraps.resize(nw, WrapState::INACTIVE);
     let single_wrap = nw == 1;
-    let mut order: Vec<usize> = (0..nw).collect();
-    let mut results = vec![WrapAction::NoWrap; nw];
+    let passes = &mut scratch.passes;
+    passes.start(nw);
     let max_passes = if nw < 2 { 1 } else { 8 };
     let mut last_length = f64::INFINITY;
-    // The stale ground positions of each PathWrap's tangent points (OpenSim's cache).
-    let mut stale: Vec<[Option<Vector3<f64>>; 2]> = vec![[None, None]; nw];
     for pass in 0..max_passes {
-        for (i, &w) in order.iter().enumerate() {
+        for i in 0..nw {
+            let w = passes.order[i];
+            let (results, stale) = (&mut passes.results, &mut passes.stale);
             results[i] = WrapAction::NoWrap;
             remove_tangent_points(&mut scratch.points, w);
             scratch.wraps[w] = WrapState::INACTIVE;
@@ -370,13 +414,13 @@ fn apply_wraps(
             };
             let Some(start) = (first..=last).find_map(|j| position_of(j, &scratch.points)) else {
                 // No active point in the range: OpenSim stops wrapping the path.
-                return (nw > 1).then(|| stale_length(&scratch.points, &scratch.wraps, &stale));
+                return (nw > 1).then(|| stale_length(&scratch.points, &scratch.wraps, stale));
             };
             let Some(end) = (first..=last)
                 .rev()
                 .find_map(|j| position_of(j, &scratch.points))
             else {
-                return (nw > 1).then(|| stale_length(&scratch.points, &scratch.wraps, &stale));
+                return (nw > 1).then(|| stale_length(&scratch.points, &scratch.wraps, stale));
             };
             // The wrap frame in ground.
             let rb = data.body_rotation[object.body];
@@ -397,7 +441,20 @@ fn apply_wraps(
                     continue;
                 }
                 let (p1, p2) = (to_wrap(&a.position), to_wrap(&b.position));
-                let result = wrap_segment_for_path(object, pw.method, &p1, &p2, single_wrap);
+                let result = if single_wrap {
+                    wrap_segment_for_path(object, pw.method, &p1, &p2, true)
+                } else {
+                    let key = segment_bits(&p1, &p2);
+                    let memo = &mut passes.memo;
+                    match memo.iter().find(|(mw, mk, _)| *mw == w && *mk == key) {
+                        Some((_, _, r)) => r.clone(),
+                        None => {
+                            let r = wrap_segment_for_path(object, pw.method, &p1, &p2, false);
+                            memo.push((w, key, r.clone()));
+                            r
+                        }
+                    }
+                };
                 results[i] = result.action;
                 match result.action {
                     WrapAction::MandatoryWrap => {
@@ -407,7 +464,7 @@ fn apply_wraps(
                     WrapAction::Wrapped => {
                         // OpenSim's calcPathLengthChange, in ground, with the end points'
                         // (possibly stale) ground positions and the new tangent points.
-                        let (g1, g2) = (stale_position(a, &stale), stale_position(b, &stale));
+                        let (g1, g2) = (stale_position(a, stale), stale_position(b, stale));
                         let (t1, t2) = (ow + rw * result.r1, ow + rw * result.r2);
                         let change = (g1 - t1).norm() + result.wrap_path_length + (g2 - t2).norm()
                             - (g1 - g2).norm();
@@ -450,22 +507,22 @@ fn apply_wraps(
                 arc_length: result.wrap_path_length,
             };
         }
-        let length = stale_length(&scratch.points, &scratch.wraps, &stale);
+        let length = stale_length(&scratch.points, &scratch.wraps, &passes.stale);
         if (length - last_length).abs() < 0.0005 {
             return (nw > 1).then_some(length);
         }
         last_length = length;
         if pass == 0
             && nw > 1
-            && results[0] == WrapAction::NoWrap
-            && results[1] == WrapAction::InsideRadius
+            && passes.results[0] == WrapAction::NoWrap
+            && passes.results[1] == WrapAction::InsideRadius
         {
-            order.swap(0, 1);
+            passes.order.swap(0, 1);
             remove_tangent_points(&mut scratch.points, 0);
             scratch.wraps[0] = WrapState::INACTIVE;
         }
     }
-    (nw > 1).then(|| stale_length(&scratch.points, &scratch.wraps, &stale))
+    (nw > 1).then(|| stale_length(&scratch.points, &scratch.wraps, &passes.stale))
 }
 
 /// [`current_length`] with the tangent points at their stale ground positions (what OpenSim's

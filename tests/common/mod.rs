@@ -26,9 +26,12 @@ pub fn shared_dir() -> Option<PathBuf> {
     // Written to the process's stderr directly (not through eprintln!, which the test harness
     // captures), so that a plain `cargo test` shows which tests were skipped and why.
     use std::io::Write;
+    // The test harness names each test's thread after the test.
+    let thread = std::thread::current();
+    let test = thread.name().unwrap_or("a test");
     let _ = writeln!(
         std::io::stderr().lock(),
-        "skipped: ../shared not found ({}); the test that needs it did not run",
+        "skipped: {test}: ../shared not found ({}); this test needs it and did not run",
         dir.display()
     );
     None

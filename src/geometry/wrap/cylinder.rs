@@ -390,6 +390,9 @@ fn make_spiral_path(
     let Helix::Sampled { adjust, display } = helix;
     let sense = if far_side_wrap { -1.0 } else { 1.0 };
     let mut iterations = 0;
+    // 1/n of the last restart: n rarely changes from one restart to the next, and with the
+    // quotient at hand the samples need not wait for the division (the same value, bit for bit).
+    let (mut last_n, mut last_t) = (0, f64::NAN);
     loop {
         let (r1a, r2a) = (axis_point(r1), axis_point(r2));
         let axial_dist = dot_dn(&(r2a - r1a));
@@ -408,7 +411,10 @@ fn make_spiral_path(
 
         let mut second = None;
         if n >= 2 && iterations < MAX_ITERATIONS && adjust {
-            let t = 1.0 / n as f64;
+            if n != last_n {
+                (last_n, last_t) = (n, 1.0 / n as f64);
+            }
+            let t = last_t;
             let wrap_pt = sample(r1, t);
             let did_adjust_r1 = adjust_tangent_point(p1, r1, &wrap_pt);
             // OpenSim's lambda reads r1 by reference: the already adjusted r1.
