@@ -23,17 +23,18 @@ use crate::model::constraint::CouplerRow;
 /// (e.g. out-of-plane equations of a planar model) and set to zero.
 const REDUNDANT_ROW: f64 = 1e-12;
 
-/// The `foot` of a locked coordinate's row.
-const LOCK: usize = usize::MAX;
-/// The `foot` of a coordinate coupler's row. Rows of the model's own constraints (locks and
-/// couplers) have a `foot` of at least this: no reaction on any foot.
-const COUPLER: usize = usize::MAX - 1;
+/// The `foot` of a coordinate coupler's row: no reaction on any foot.
+const COUPLER: usize = usize::MAX;
 
 /// The model's own constraints at a frame state, which hold in every contributor's solve beside
 /// the feet's: locked coordinates and enforced couplers.
 #[derive(Debug, Clone, Default)]
 pub(crate) struct ModelConstraints {
-    /// Locked coordinates (one row u̇_k = 0 each).
+    /// Locked coordinates (u̇_k = 0). They have no rows: the system is solved with the inverse
+    /// mass matrix of the free coordinates (zero on the locked ones, see
+    /// [`inverse_over_free_coordinates`](crate::dynamics::inverse_over_free_coordinates)),
+    /// which is the response with the locks enforced, and the other rows' entries on locked
+    /// coordinates are zeroed (they multiply u̇_k = 0).
     pub locked: Vec<usize>,
     /// The enforced couplers' rows at the frame state.
     pub couplers: Vec<CouplerRow>,
@@ -43,8 +44,9 @@ pub(crate) struct ModelConstraints {
 #[derive(Debug, Clone, Default)]
 pub(crate) struct ConstraintSystem {
     n: usize,
-    /// (foot, equation, unit force of Gᵀλ on the foot) per kept row; locked-coordinate rows
-    /// have foot = `LOCK`. Rows whose Jacobian vanishes are left out: their multipliers are 0.
+    /// (foot, equation, unit force of Gᵀλ on the foot) per kept row; coupler rows have foot
+    /// = `COUPLER`. Rows whose Jacobian vanishes on the free coordinates are left out: their
+    /// multipliers are 0.
     rows: Vec<(usize, Equation, Motion)>,
     /// G, row-major (rows × n).
     g: Vec<f64>,
@@ -79,7 +81,8 @@ pub(crate) struct Response {
 
 impl ConstraintSystem {
     /// Refills the system with the enforced equations of `feet` and the model's own constraints
-    /// at the state of `d`. `vel_acc`: each body's velocity-only spatial acceleration.
+    /// at the state of `d`. `vel_acc`: each body's velocity-only spatial acceleration; `minv`:
+    /// the inverse mass matrix of the coordinates not in `model.locked` (zero on those).
     pub fn build(
         &mut self,
         d: &Data,
@@ -112,13 +115,6 @@ impl ConstraintSystem {
                 }
             }
         }
-        for &k in &model.locked {
-            let start = self.g.len();
-            self.g.resize(start + n, 0.0);
-            self.g[start + k] = 1.0;
-            self.rows.push((LOCK, Equation::Normal, Motion::zeros()));
-            self.bias.push(0.0);
-        }
         // u̇_dep − a·u̇_ind = s·f″·u_ind², i.e. G·u̇ = −b with b = −s·f″·u_ind².
         for c in &model.couplers {
             let start = self.g.len();
@@ -127,6 +123,13 @@ impl ConstraintSystem {
             self.g[start + c.independent] -= c.slope;
             self.rows.push((COUPLER, Equation::Normal, Motion::zeros()));
             self.bias.push(-c.curvature_term);
+        }
+
+        // The locked coordinates do not move: their entries multiply zero.
+        for row in self.g.chunks_exact_mut(n.max(1)) {
+            for &k in &model.locked {
+                row[k] = 0.0;
+            }
         }
 
         // Leave out redundant rows (compacting in place).
@@ -184,7 +187,6 @@ impl ConstraintSystem {
                 .rows
                 .iter()
                 .map(|r| match r.0 {
-                    LOCK => "a locked coordinate".to_string(),
                     COUPLER => "a coordinate coupler".to_string(),
                     f => format!("{} of contact {}", r.1.name(), f),
                 })
@@ -248,7 +250,7 @@ impl ConstraintSystem {
             // R: each row's unit spatial force moved to its foot's origin.
             reset(&mut out.r, nr * m);
             for (i, (f, _, unit)) in self.rows.iter().enumerate() {
-                if *f >= COUPLER {
+                if *f == COUPLER {
                     continue;
                 }
                 let slot = out

@@ -133,7 +133,9 @@ pub struct IaaSolver<'m> {
     constraints: ModelConstraints,
     /// For each actuator, the coordinates its generalized force can reach.
     actuator_coordinates: Vec<Vec<usize>>,
+    /// M⁻¹ of the free coordinates, zero on the locked ones (`locked_mask`).
     minv: DMatrix<f64>,
+    locked_mask: Vec<bool>,
     sparse: SparseColumns,
     system: ConstraintSystem,
     response: Response,
@@ -194,6 +196,7 @@ impl<'m> IaaSolver<'m> {
                 couplers: Vec::new(),
             },
             minv: DMatrix::zeros(n, n),
+            locked_mask: model.coordinates.iter().map(|c| c.locked).collect(),
             sparse: SparseColumns::default(),
             system: ConstraintSystem::default(),
             response: Response::default(),
@@ -289,13 +292,15 @@ impl<'m> IaaSolver<'m> {
         dynamics::velocity_force(m, d, &mut self.velocity);
         self.vel_acc.copy_from_slice(&d.acc);
         dynamics::gravity_force(m, d, &mut self.gravity);
-        dynamics::mass_matrix_inverse(d, &mut self.minv, 1e-14).map_err(|_| {
-            InputError::new(
-                "singular-mass-matrix",
-                format!("at t = {time} s the mass matrix is not positive definite"),
-            )
-            .with_hint("check the model's masses and inertias")
-        })?;
+        // M⁻¹ of the free coordinates: the locks hold in every solve without rows of their own.
+        dynamics::inverse_over_free_coordinates(d, &self.locked_mask, &mut self.minv, 1e-14)
+            .map_err(|_| {
+                InputError::new(
+                    "singular-mass-matrix",
+                    format!("at t = {time} s the mass matrix is not positive definite"),
+                )
+                .with_hint("check the model's masses and inertias")
+            })?;
         let couplers = &mut self.constraints.couplers;
         couplers.clear();
         couplers.extend(m.enforced_couplers().map(|c| c.row(q, u)));

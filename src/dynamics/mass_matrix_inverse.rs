@@ -22,8 +22,30 @@ pub fn mass_matrix_inverse(
     out: &mut DMatrix<f64>,
     relative_tolerance: f64,
 ) -> Result<(), NotPositiveDefinite> {
+    inverse_over_free_coordinates(data, &[], out, relative_tolerance)
+}
+
+/// The inverse of the mass matrix of the coordinates that are not `locked` (a mask, empty:
+/// none), placed in `out` with zeros in the rows and columns of the locked ones:
+/// P_L = [M_ff⁻¹ 0; 0 0] (f: free, ordered as the model's coordinates).
+///
+/// This is the response of the model with its locks enforced as constraints, u̇ = P_L·F for a
+/// generalized force F: with the lock rows E (u̇_l = 0), M⁻¹ − M⁻¹E(EᵀM⁻¹E)⁻¹EᵀM⁻¹ = P_L
+/// (the Schur complement), so constraints solved with P_L in place of M⁻¹ need no lock rows.
+/// It is computed as the inverse of M with the locked rows and columns replaced by the
+/// identity's, whose tree-sparse factors are those of M_ff with unit pivots at the locked
+/// coordinates (their cross terms stay exact zeros), and the unit entries set back to zero.
+/// `relative_tolerance`: as [`mass_matrix_inverse`], on the free pivots.
+pub fn inverse_over_free_coordinates(
+    data: &mut Data,
+    locked: &[bool],
+    out: &mut DMatrix<f64>,
+    relative_tolerance: f64,
+) -> Result<(), NotPositiveDefinite> {
     let n = data.mass_matrix.nrows();
     assert!(out.shape() == (n, n));
+    assert!(locked.is_empty() || locked.len() == n);
+    let is_locked = |k: usize| locked.get(k).copied().unwrap_or(false);
     let diag_max = (0..n)
         .map(|i| data.mass_matrix[(i, i)])
         .fold(0.0f64, f64::max);
@@ -34,7 +56,15 @@ pub fn mass_matrix_inverse(
     let l = data.factor.as_mut_slice();
     for (k, chain) in data.coordinate_chain.iter().enumerate() {
         for (p, &j) in chain.iter().enumerate() {
-            l[k * n + p] = data.mass_matrix[(k, j)];
+            l[k * n + p] = if is_locked(k) || is_locked(j) {
+                if k == j {
+                    1.0
+                } else {
+                    0.0
+                }
+            } else {
+                data.mass_matrix[(k, j)]
+            };
         }
     }
 
@@ -105,6 +135,9 @@ pub fn mass_matrix_inverse(
             o[r * n + c] = v;
         }
     }
+    for k in (0..n).filter(|&k| is_locked(k)) {
+        o[k * n + k] = 0.0;
+    }
     Ok(())
 }
 
@@ -142,6 +175,64 @@ mod tests {
             )
             .unwrap();
             assert!((&tree - &dense).amax() < 1e-12 * dense.amax(), "pose {s}");
+        }
+    }
+
+    /// With locks: the inverse of the free block, zeros elsewhere, against the dense inverse
+    /// of the free block; and the constrained response with lock rows (M⁻¹ − Y A⁻¹ Yᵀ, Y =
+    /// M⁻¹Eᵀ) equals it.
+    #[test]
+    fn locked_coordinates_leave_the_inverse_of_the_free_block() {
+        let model = parse_osim(crate::fixture::DEFAULT_MODEL).unwrap();
+        let n = model.n_coordinates();
+        let locked: Vec<bool> = (0..n).map(|k| k % 5 == 3 || k == n - 1).collect();
+        let free: Vec<usize> = (0..n).filter(|&k| !locked[k]).collect();
+        let nf = free.len();
+        let mut d = Data::new(&model);
+        let (mut projected, mut full) = (DMatrix::zeros(n, n), DMatrix::zeros(n, n));
+        for s in 0..5 {
+            let q: Vec<f64> = (0..n)
+                .map(|k| 0.3 * ((k * 5 + s * 7) as f64).cos())
+                .collect();
+            update_positions(&model, &mut d, &q);
+            compute_mass_matrix(&model, &mut d);
+            inverse_over_free_coordinates(&mut d, &locked, &mut projected, 1e-14).unwrap();
+            let mff = DMatrix::from_fn(nf, nf, |i, j| d.mass_matrix[(free[i], free[j])]);
+            let (mut dense, mut work) = (DMatrix::zeros(nf, nf), DMatrix::zeros(nf, nf));
+            spd_inverse(
+                mff.as_slice(),
+                nf,
+                dense.as_mut_slice(),
+                work.as_mut_slice(),
+                1e-14,
+            )
+            .unwrap();
+            for r in 0..n {
+                for c in 0..n {
+                    let expected = match (free.binary_search(&r), free.binary_search(&c)) {
+                        (Ok(i), Ok(j)) => dense[(i, j)],
+                        _ => 0.0,
+                    };
+                    assert!(
+                        (projected[(r, c)] - expected).abs() < 1e-12 * dense.amax(),
+                        "pose {s} ({r}, {c})"
+                    );
+                    if locked[r] || locked[c] {
+                        assert_eq!(projected[(r, c)], 0.0, "pose {s} ({r}, {c}) not exactly 0");
+                    }
+                }
+            }
+            // The same response as lock rows solved against the full inverse.
+            mass_matrix_inverse(&mut d, &mut full, 1e-14).unwrap();
+            let lk: Vec<usize> = (0..n).filter(|&k| locked[k]).collect();
+            let y = DMatrix::from_fn(n, lk.len(), |r, i| full[(r, lk[i])]);
+            let a = DMatrix::from_fn(lk.len(), lk.len(), |i, j| full[(lk[i], lk[j])]);
+            let constrained = &full - &y * a.try_inverse().unwrap() * y.transpose();
+            assert!(
+                (&constrained - &projected).amax() < 1e-10 * dense.amax(),
+                "pose {s}: lock rows and the free inverse differ by {:.2e}",
+                (&constrained - &projected).amax()
+            );
         }
     }
 

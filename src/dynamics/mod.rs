@@ -16,4 +16,4 @@ pub use forward_dynamics::forward_dynamics;
 pub use inverse_dynamics::{gravity_force, inverse_dynamics, rnea, velocity_force, Terms};
 pub use kinematics::{update_positions, update_velocities};
 pub use mass_matrix::compute_mass_matrix;
-pub use mass_matrix_inverse::mass_matrix_inverse;
+pub use mass_matrix_inverse::{inverse_over_free_coordinates, mass_matrix_inverse};
