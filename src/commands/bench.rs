@@ -110,8 +110,10 @@ pub fn run(args: &BenchArgs) -> Result<Value, Error> {
     }
     per_frame.sort_by(|a, b| a.partial_cmp(b).unwrap());
     let median = per_frame[per_frame.len() / 2];
+    let paths = path_costs(&m, &kin, &mut core, args.seconds);
     Ok(json!({
         "benchmark": "frame evaluation: poses, mass matrix, gravity and velocity forces, all path lengths, speeds and moment-arm columns",
+        "per_path": paths,
         "model": args.model.display().to_string(),
         "coordinates": m.n_coordinates(),
         "paths": m.paths().count(),
@@ -121,6 +123,82 @@ pub fn run(args: &BenchArgs) -> Result<Value, Error> {
         "threads": 1,
         "checksum": core.moment_arms.sum() + core.gravity.sum() + core.lengths.iter().sum::<f64>(),
     }))
+}
+
+/// The cost of each path per frame (its length, speed and moment-arm column at a posed state),
+/// grouped by how many PathWraps the path has: the cost of wrapping. Each path is timed over
+/// all frames in turn, for about `seconds` in all.
+fn path_costs(m: &Model, kin: &Kinematics, core: &mut FrameCore, seconds: f64) -> Value {
+    let frames = kin.n_frames();
+    let paths: Vec<_> = m.paths().collect();
+    let mut datas = Vec::with_capacity(frames);
+    for f in 0..frames {
+        let d = &mut core.data;
+        dynamics::update_positions(m, d, &kin.q[f]);
+        dynamics::update_velocities(m, d, &kin.u[f]);
+        datas.push(d.clone());
+    }
+    // Enough rounds over the frames for the total to take about `seconds`.
+    let probe = Instant::now();
+    for (_, _, path) in &paths {
+        path_geometry(
+            m,
+            &datas[0],
+            path,
+            &kin.q[0],
+            Some(&kin.u[0]),
+            &mut core.scratch,
+            Some(&mut core.column),
+        );
+    }
+    let one_round = probe.elapsed().as_secs_f64() * frames as f64;
+    let rounds = ((seconds / one_round.max(1e-9)) as usize).clamp(1, 10_000);
+    let mut cost: Vec<(String, usize, f64)> = Vec::with_capacity(paths.len());
+    for (_, force, path) in &paths {
+        let start = Instant::now();
+        for _ in 0..rounds {
+            for f in 0..frames {
+                let g = path_geometry(
+                    m,
+                    &datas[f],
+                    path,
+                    &kin.q[f],
+                    Some(&kin.u[f]),
+                    &mut core.scratch,
+                    Some(&mut core.column),
+                );
+                std::hint::black_box(g);
+            }
+        }
+        let us = start.elapsed().as_secs_f64() / (rounds * frames) as f64 * 1e6;
+        cost.push((force.name.clone(), path.wraps.len(), us));
+    }
+    let mut groups = serde_json::Map::new();
+    let max_wraps = cost.iter().map(|c| c.1).max().unwrap_or(0);
+    for w in 0..=max_wraps {
+        let group: Vec<f64> = cost.iter().filter(|c| c.1 == w).map(|c| c.2).collect();
+        if group.is_empty() {
+            continue;
+        }
+        let mean = group.iter().sum::<f64>() / group.len() as f64;
+        let max = group.iter().copied().fold(0.0, f64::max);
+        groups.insert(
+            format!("{w}_pathwraps"),
+            json!({"paths": group.len(), "mean_us": mean, "max_us": max, "total_us": mean * group.len() as f64}),
+        );
+    }
+    cost.sort_by(|a, b| b.2.total_cmp(&a.2));
+    let costliest: Vec<Value> = cost
+        .iter()
+        .take(6)
+        .map(|(name, w, us)| json!({"path": name, "pathwraps": w, "us": us}))
+        .collect();
+    json!({
+        "what": "one path's length, lengthening speed and moment-arm column per frame (µs), at the trial's posed frames, by number of PathWraps",
+        "rounds_over_frames": rounds,
+        "by_pathwraps": groups,
+        "costliest": costliest,
+    })
 }
 
 /// Times the whole induced acceleration analysis (external loads at each frame, inverse
