@@ -84,7 +84,7 @@ fn opensim_forward_simulation_closes_to_the_integration_error() {
         let residual = floats(&doc["at_t1"]["residual"]);
         let integ = DoubleIntegrator::new(&t, rule);
         let (mut v, mut dq) = (vec![0.0; t.len()], vec![0.0; t.len()]);
-        let (mut worst, mut sq): (f64, f64) = (0.0, 0.0);
+        let (mut worst, mut sq, mut largest_diff): (f64, f64, f64) = (0.0, 0.0, 0.0);
         for (k, name) in names.iter().enumerate() {
             // the files hold degrees (rotational) and metres (pelvis translations), like our output
             let (qc, uc, ac) = (
@@ -100,19 +100,22 @@ fn opensim_forward_simulation_closes_to_the_integration_error() {
             let last = t.len() - 1;
             let rule_error =
                 qc[rows[last]] - qc[rows[0]] - uc[rows[0]] * (t[last] - t[0]) - dq[last];
-            let slack = if name.starts_with("pelvis_t") {
-                1e-5
-            } else {
-                1e-3
-            };
+            // Two-sided: the residual IS the rule's error, up to the rounding of the sums (the
+            // analysis sums every contributor's induced position, this test integrates directly;
+            // the largest difference seen is 3.2e-12° (mtp_angle_r), 1.4e-16 m): 1e-11° for
+            // rotations, 1e-14 m for the pelvis translations (README, validation table).
+            let translation = ["pelvis_tx", "pelvis_ty", "pelvis_tz"].contains(&name.as_str());
+            let tol = if translation { 1e-14 } else { 1e-11 };
+            let diff = residual[k] - rule_error;
+            largest_diff = largest_diff.max(diff.abs());
             assert!(
-                residual[k].abs() <= rule_error.abs() + slack,
-                "{name} ({}): residual {} vs rule error {}",
+                diff.abs() <= tol,
+                "{name} ({}): residual {:e} vs rule error {:e}: differ by {diff:e} > {tol:e}",
                 rule.as_str(),
                 residual[k],
                 rule_error
             );
-            if !name.starts_with("pelvis_t") {
+            if !translation {
                 worst = worst.max(residual[k].abs());
                 sq += residual[k] * residual[k];
             }
@@ -120,7 +123,8 @@ fn opensim_forward_simulation_closes_to_the_integration_error() {
         worst_max.push(worst);
         rms.push((sq / 20.0).sqrt());
         println!(
-            "gait2354_sim 0.83–0.905 s, {}: largest |residual| {worst:.4} deg, rms {:.4} deg",
+            "gait2354_sim 0.83–0.905 s, {}: largest |residual| {worst:.4} deg, rms {:.4} deg; \
+             largest |residual − rule error| {largest_diff:.1e} (deg or m)",
             rule.as_str(),
             (sq / 20.0).sqrt()
         );
