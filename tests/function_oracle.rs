@@ -3,17 +3,20 @@
 //! snippet and records calcValue / calcDerivative({0}) / calcDerivative({0,0}) at many x,
 //! including knots, points within OpenSim's end tolerance and extrapolation.
 //!
-//! The implementation mirrors OpenSim's arithmetic operation by operation, and on x86-64 with
-//! glibc every number agrees to the last bit (the test prints the count). The test allows
-//! 1e-12 relative, measured against max(|OpenSim value|, 1e-3 x the case's largest magnitude
-//! in that column) so that values crossing zero do not demand more than the data's precision.
+//! The implementation mirrors OpenSim's arithmetic operation by operation, and every number
+//! agrees to the last bit (as the README says: "bit-identical", 52 cases): the test asserts
+//! exactly that (the same bits, NaN or not) and the number of cases. The relative deviation is
+//! still printed per class (measured against max(|OpenSim value|, 1e-3 x the case's largest
+//! magnitude in that column)), to tell a last-bit difference on another platform's libm from a
+//! real one if this ever fails there.
 
 use std::collections::BTreeMap;
 
 use gaitdecomp::model::Function;
 use serde_json::Value;
 
-const REL_TOL: f64 = 1e-12;
+/// The number of cases the README states (`tools/oracle/functions.py` writes them).
+const CASES: usize = 52;
 
 #[test]
 fn functions_agree_with_opensim() {
@@ -24,10 +27,10 @@ fn functions_agree_with_opensim() {
     let text = std::fs::read_to_string(path).expect("read function_oracle.json");
     let doc: Value = serde_json::from_str(&text).expect("parse function_oracle.json");
     let cases = doc["cases"].as_array().expect("cases");
-    assert!(
-        cases.len() >= 40,
-        "oracle has too few cases: {}",
-        cases.len()
+    assert_eq!(
+        cases.len(),
+        CASES,
+        "the README says {CASES} cases: regenerated oracle? update the README's validation table"
     );
 
     // per OpenSim class: (max relative deviation, points, bit-exact numbers, numbers)
@@ -74,10 +77,9 @@ fn functions_agree_with_opensim() {
                 let rel = if err == 0.0 { 0.0 } else { err / denom };
                 st.0 = st.0.max(rel);
                 st.3 += 1;
-                if got[c] == want {
+                if got[c].to_bits() == want.to_bits() {
                     st.2 += 1;
-                }
-                if rel > REL_TOL {
+                } else {
                     failures.push(format!(
                         "{name} ({class}) at x = {x:e}: column {c}: got {:e}, OpenSim {want:e} (rel {rel:e})",
                         got[c]
@@ -93,7 +95,7 @@ fn functions_agree_with_opensim() {
     }
     assert!(
         failures.is_empty(),
-        "{} disagreements with OpenSim:\n{}",
+        "{} numbers not bit-identical to OpenSim:\n{}",
         failures.len(),
         failures.join("\n")
     );
