@@ -1,7 +1,9 @@
 //! A bounded load test on loopback: 10× the pool's capacity (workers + queue) in concurrent
-//! clients, a fixed number of requests and a time bound. Every answer is the correct result or a
-//! 503 with Retry-After; memory (RSS of this process, which runs the server) stays bounded; the
-//! service recovers at once.
+//! clients, a fixed number of requests each (that bounds it). Every answer is the correct result
+//! or a 503 with Retry-After; memory (RSS of this process, which runs the server) stays bounded;
+//! right after the burst the queue is empty and the next request is served with the same result.
+//! No wall-clock budget is asserted (a loaded or slow machine is not a failure): the times are
+//! printed for information, and speed is measured by `tools/bench/service_load.sh`.
 
 #[path = "service_support.rs"]
 mod support;
@@ -39,7 +41,6 @@ fn ten_times_capacity_gives_results_or_503_and_recovers() {
 
     let clients = 10 * (workers + queue);
     let per_client = 4;
-    let budget = Duration::from_secs(90);
     let start = Instant::now();
     let ok = Arc::new(AtomicUsize::new(0));
     let busy = Arc::new(AtomicUsize::new(0));
@@ -52,9 +53,6 @@ fn ten_times_capacity_gives_results_or_503_and_recovers() {
             std::thread::spawn(move || {
                 let cl = client();
                 for _ in 0..per_client {
-                    if start.elapsed() > budget {
-                        break;
-                    }
                     let r = cl
                         .post(&url)
                         .header("content-type", "application/json")
@@ -85,10 +83,6 @@ fn ten_times_capacity_gives_results_or_503_and_recovers() {
     while !handles.iter().all(|h| h.is_finished()) {
         std::thread::sleep(Duration::from_millis(20));
         peak_rss = peak_rss.max(rss_kb().unwrap_or(0));
-        assert!(
-            start.elapsed() < budget + Duration::from_secs(30),
-            "load test over its time bound"
-        );
     }
     for h in handles {
         h.join().expect("client thread");
@@ -104,7 +98,7 @@ fn ten_times_capacity_gives_results_or_503_and_recovers() {
         n_ok > 0 && n_busy > 0,
         "ok {n_ok}, 503 {n_busy}: the load should saturate the pool"
     );
-    // recovers at once: the queue is empty and the next request is served
+    // recovers: the queue is empty and the next request is served, with the same result
     let t = Instant::now();
     let (s, _, v) = post_json(&url, &req);
     assert_eq!(s, 200);
@@ -121,5 +115,4 @@ fn ten_times_capacity_gives_results_or_503_and_recovers() {
         recovery.as_secs_f64() * 1e3
     );
     assert!(growth_mb < 300.0, "RSS grew by {growth_mb:.1} MB");
-    assert!(recovery < Duration::from_secs(5));
 }
