@@ -14,6 +14,7 @@ use gaitdecomp::commands::analyze::{self, AnalyzeArgs, Interval};
 use gaitdecomp::commands::bench::{self, BenchArgs};
 use gaitdecomp::commands::evaluate::{self, EvaluateArgs};
 use gaitdecomp::commands::iaa::{self, IaaArgs};
+use gaitdecomp::commands::static_optimization::{self, StaticOptimizationArgs};
 use gaitdecomp::io::storage::AngleUnit;
 
 #[derive(Parser)]
@@ -270,6 +271,49 @@ enum Command {
         #[arg(long, default_value_t = 1.0)]
         residual_threshold: f64,
     },
+    /// Static optimization as OpenSim 4.6's (muscle activations and forces from the motion and
+    /// the ground reaction, per frame), as JSON on stdout.
+    StaticOptimization {
+        /// OpenSim model (.osim); its muscles must be Thelen2003Muscles
+        #[arg(long)]
+        model: PathBuf,
+        /// CMC/RRA actuator file (ForceSet .xml) added to the model (reserves, residuals)
+        #[arg(long)]
+        actuators: Option<PathBuf>,
+        /// Generalized coordinates (.sto/.mot)
+        #[arg(long)]
+        kinematics: PathBuf,
+        /// Generalized speeds (.sto), same time grid; alone, the accelerations are the derivative of their quintic interpolating spline, as OpenSim's StaticOptimization computes them
+        #[arg(long)]
+        speeds: Option<PathBuf>,
+        /// Generalized accelerations (.sto), same time grid, used as given (OpenSim's StaticOptimization differentiates the speeds instead)
+        #[arg(long)]
+        accelerations: Option<PathBuf>,
+        /// When speeds and accelerations are derived from q: low-pass cutoff (Hz) of the zero-lag Butterworth filter on q
+        #[arg(long, default_value_t = 6.0)]
+        filter_hz: f64,
+        /// When speeds and accelerations are derived from q: do not filter q
+        #[arg(long)]
+        no_filter: bool,
+        /// ExternalLoads .xml (its datafile beside it)
+        #[arg(long)]
+        external_loads: PathBuf,
+        /// First time (s) of the rows solved
+        #[arg(long)]
+        from: Option<f64>,
+        /// Last time (s) of the rows solved
+        #[arg(long)]
+        to: Option<f64>,
+        /// Comma-separated times (s): solve the rows nearest them
+        #[arg(long, value_delimiter = ',')]
+        times: Vec<f64>,
+        /// Unit of the rotational columns, overriding the files' inDegrees header (checked against the data)
+        #[arg(long, value_enum)]
+        angles: Option<Angles>,
+        /// Also write <trial>_StaticOptimization_activation.sto and _force.sto into this folder
+        #[arg(long)]
+        sto: Option<PathBuf>,
+    },
     /// Write the built-in model's swing fixture trial (OpenSim files + JSON) into a folder.
     MakeFixture {
         #[arg(long, default_value = "fixtures/trials/default_swing")]
@@ -446,6 +490,34 @@ fn main() -> ExitCode {
                 })
             })
         }
+        Command::StaticOptimization {
+            model,
+            actuators,
+            kinematics,
+            speeds,
+            accelerations,
+            filter_hz,
+            no_filter,
+            external_loads,
+            from,
+            to,
+            times,
+            angles,
+            sto,
+        } => static_optimization::run(&StaticOptimizationArgs {
+            model,
+            actuators,
+            kinematics,
+            speeds,
+            accelerations,
+            filter_hz: (!no_filter).then_some(filter_hz),
+            external_loads,
+            from,
+            to,
+            times,
+            angles: angle_unit(angles),
+            sto,
+        }),
         Command::MakeFixture { out } => make_fixture(&out),
         Command::BenchIaa {
             iaa,

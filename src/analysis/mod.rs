@@ -1,4 +1,5 @@
-//! Analyses on top of the numeric core: induced accelerations and induced positions.
+//! Analyses on top of the numeric core: induced accelerations, induced positions and static
+//! optimization.
 
 mod constraint_system;
 pub mod contact;
@@ -10,6 +11,7 @@ pub mod iaa;
 pub mod induced_positions;
 pub mod integration;
 pub mod passive;
+pub mod static_optimization;
 
 pub use contact::{ContactModel, Equation, SwitchRule};
 pub use iaa::{ContactSettings, ContributorKind, IaaFrame, IaaFrameInput, IaaSolver};

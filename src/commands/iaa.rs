@@ -245,6 +245,48 @@ impl TrialInputs {
         )
     }
 
+    /// Inputs from coordinates and speeds (e.g. the states of a CMC or RRA run): u̇ is the
+    /// derivative of the natural quintic interpolating spline through u at the rows (OpenSim's
+    /// GCVSpline of half order 3, error variance 0), which is what OpenSim's StaticOptimization
+    /// computes from the same states.
+    pub fn from_speeds(
+        model: Model,
+        q: Storage,
+        u: Storage,
+        external: ExternalLoads,
+        options: &IaaArgs,
+    ) -> Result<TrialInputs, Error> {
+        let source = u.source.clone();
+        let mut kinematics = Kinematics::from_storages(&model, q, Some(u), None, options.angles)?;
+        let n = kinematics.n_frames();
+        if n < 6 {
+            return Err(InputError::new(
+                "too-few-frames",
+                format!("{n} frames are too few to differentiate the speeds (need at least 6)"),
+            )
+            .at(source)
+            .into());
+        }
+        let nq = kinematics.u[0].len();
+        let mut udot = vec![vec![0.0; nq]; n];
+        for k in 0..nq {
+            let y: Vec<f64> = kinematics.u.iter().map(|r| r[k]).collect();
+            let (_, d1, _) = crate::signal::spline_derivatives(&kinematics.time, &y)
+                .map_err(|e| InputError::new("bad-speeds", e).at(source.clone()))?;
+            for (row, v) in udot.iter_mut().zip(d1) {
+                row[k] = v;
+            }
+        }
+        kinematics.udot = Some(udot);
+        Self::assemble(
+            model,
+            kinematics,
+            external,
+            options,
+            "q and u as given; u̇ the derivative of the natural quintic interpolating spline through u at the rows (as OpenSim's StaticOptimization)".into(),
+        )
+    }
+
     /// Inputs from coordinates only (e.g. inverse-kinematics output in degrees): q filtered at
     /// `options.filter_hz`, u and u̇ from a spline through it.
     pub fn from_positions(
@@ -466,6 +508,7 @@ pub fn joint_moment_model(model: &Model) -> Model {
                 optimal_force: 1.0,
             },
             from_actuator_file: false,
+            control_range: [f64::NEG_INFINITY, f64::INFINITY],
         })
         .collect();
     m

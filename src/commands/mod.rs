@@ -4,6 +4,7 @@ pub mod analyze;
 pub mod bench;
 pub mod evaluate;
 pub mod iaa;
+pub mod static_optimization;
 
 use crate::error::Error;
 use crate::model::{self, Model, ModelErrorKind};

@@ -4,14 +4,32 @@ use nalgebra::Vector3;
 
 use crate::model::path::GeometryPath;
 
-/// Parameters of a muscle's force-generating model, kept for reporting (the analyses use the
-/// muscle's tension, given per frame, not its state).
+/// Parameters of a muscle's force-generating model. The analyses take the muscle's tension
+/// as given per frame; static optimization computes each muscle's force capacity from them.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MuscleParameters {
     pub max_isometric_force: f64,
     pub optimal_fiber_length: f64,
     pub tendon_slack_length: f64,
     pub pennation_angle_at_optimal: f64,
+    /// In optimal fiber lengths per second (OpenSim's default 10).
+    pub max_contraction_velocity: f64,
+    /// The Thelen2003Muscle curves, for that class only (other classes have other curves).
+    pub thelen: Option<ThelenCurves>,
+}
+
+/// Thelen2003Muscle's properties (OpenSim 4.6 defaults in brackets): the Gaussian active
+/// force–length width `KshapeActive` [0.45], the force–velocity shape `Af` [0.25], the maximum
+/// normalized lengthening force `Flen` [1.4], `fv_linear_extrap_threshold` [0.95],
+/// `maximum_pennation_angle` [acos 0.1 rad] and `minimum_activation` [0.01].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ThelenCurves {
+    pub kshape_active: f64,
+    pub af: f64,
+    pub flen: f64,
+    pub fv_linear_extrap_threshold: f64,
+    pub maximum_pennation_angle: f64,
+    pub minimum_activation: f64,
 }
 
 /// The mechanical description of a force element.

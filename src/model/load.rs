@@ -11,7 +11,7 @@ use roxmltree::{Document, Node};
 
 use crate::model::constraint::CoordinateCoupler;
 use crate::model::error::{ModelError, ModelErrorKind};
-use crate::model::force::{Force, MuscleParameters};
+use crate::model::force::{Force, MuscleParameters, ThelenCurves};
 use crate::model::function::Function;
 use crate::model::multivariate::PathFunction;
 use crate::model::path::{FunctionBasedPath, GeometryPath, PathPoint, PathPointKind};
@@ -1030,6 +1030,18 @@ impl Loader {
 
         let force = if MUSCLE_CLASSES.contains(&class.as_str()) || class.ends_with("Muscle") {
             let path = self.geometry_path(f, &owner)?;
+            let thelen = if class == "Thelen2003Muscle" {
+                Some(ThelenCurves {
+                    kshape_active: num("KshapeActive", 0.45)?,
+                    af: num("Af", 0.25)?,
+                    flen: num("Flen", 1.4)?,
+                    fv_linear_extrap_threshold: num("fv_linear_extrap_threshold", 0.95)?,
+                    maximum_pennation_angle: num("maximum_pennation_angle", 0.1f64.acos())?,
+                    minimum_activation: num("minimum_activation", 0.01)?,
+                })
+            } else {
+                None
+            };
             Force::Muscle {
                 path,
                 optimal_force: num("optimal_force", 1.0)?,
@@ -1038,6 +1050,8 @@ impl Loader {
                     optimal_fiber_length: num("optimal_fiber_length", f64::NAN)?,
                     tendon_slack_length: num("tendon_slack_length", f64::NAN)?,
                     pennation_angle_at_optimal: num("pennation_angle_at_optimal", 0.0)?,
+                    max_contraction_velocity: num("max_contraction_velocity", 10.0)?,
+                    thelen,
                 },
             }
         } else {
@@ -1122,12 +1136,49 @@ impl Loader {
                 ));
             }
         }
+        // OpenSim's control bounds: Actuator −∞..∞, Muscle 0..1, a Thelen2003Muscle from its
+        // minimum activation.
+        let default_range = match &force {
+            Force::Muscle { parameters, .. } => {
+                [parameters.thelen.map_or(0.0, |t| t.minimum_activation), 1.0]
+            }
+            _ => [f64::NEG_INFINITY, f64::INFINITY],
+        };
+        let bound = |tag: &str, dflt: f64| -> Result<f64, ModelError> {
+            match prop(tag) {
+                Some(n) if !xml::text(n).is_empty() => xml::bound_value(n),
+                _ => Ok(dflt),
+            }
+        };
+        let control_range = if force.is_actuator() {
+            [
+                bound("min_control", default_range[0])?,
+                bound("max_control", default_range[1])?,
+            ]
+        } else {
+            [f64::NEG_INFINITY, f64::INFINITY]
+        };
+        if control_range[0].is_nan()
+            || control_range[1].is_nan()
+            || control_range[0] > control_range[1]
+        {
+            return Err(ModelError::at(
+                Invalid,
+                f,
+                format!(
+                    "min_control {} and max_control {} are not a range",
+                    control_range[0], control_range[1]
+                ),
+            )
+            .with_hint("min_control must not exceed max_control"));
+        }
         Ok(Some(ForceElement {
             name,
             class,
             applies_force,
             force,
             from_actuator_file: false,
+            control_range,
         }))
     }
 

@@ -163,6 +163,9 @@ pub struct ForceElement {
     pub force: Force,
     /// Added from a CMC/RRA actuator file (reserves and residuals), not the model's own.
     pub from_actuator_file: bool,
+    /// An actuator's `[min_control, max_control]` (OpenSim's defaults: unbounded; muscles 0 to
+    /// 1, a Thelen2003Muscle from its minimum activation); unbounded for other forces.
+    pub control_range: [f64; 2],
 }
 
 impl ForceElement {

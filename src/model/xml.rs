@@ -91,6 +91,19 @@ pub fn f64_value(node: Node) -> Result<f64, ModelError> {
     }
 }
 
+/// Exactly one number, ±infinity allowed (bounds such as `min_control`; never NaN).
+pub fn bound_value(node: Node) -> Result<f64, ModelError> {
+    let v = f64s(node)?;
+    match v.as_slice() {
+        [x] => Ok(*x),
+        _ => Err(ModelError::at(
+            ModelErrorKind::Invalid,
+            node,
+            format!("expected one number, found {}", v.len()),
+        )),
+    }
+}
+
 /// Exactly `n` numbers.
 pub fn f64_array(node: Node, n: usize) -> Result<Vec<f64>, ModelError> {
     let v = f64s(node)?;

@@ -1,0 +1,282 @@
+//! Static optimization as OpenSim 4.6 defines it (`StaticOptimization`, use_muscle_physiology
+//! true, activation exponent 2; ../shared/reference/README.md, "static_optimization.json"):
+//! each frame on its own,
+//!
+//!   minimise Σ_i x_i² over every actuator (muscle activations, reserve and residual controls)
+//!   subject to Σ_i R_i·Fmax_i·x_i = τ_required = M·u̇ − G − C − F_ext − F_passive,
+//!              min_control_i ≤ x_i ≤ max_control_i,
+//!
+//! R_i the actuator's generalized force per unit force (a muscle's: its moment arms), Fmax_i a
+//! muscle's force capacity at activation 1 with a rigid tendon ([`max_force`]) or the
+//! actuator's optimal force, F_passive the model's passive force elements. The forces are
+//! x_i·Fmax_i exactly: no passive fiber force, no tendon compliance, no muscle states. The
+//! program is solved to its optimum ([`qp`]); each frame says whether that was verified.
+//!
+//! Models with locked or coupled coordinates are refused for now: OpenSim's targets are then
+//! the accelerations of the unconstrained coordinates with the constraint forces in u̇(x),
+//! which this first version does not form.
+
+pub mod max_force;
+pub mod qp;
+
+use nalgebra::{DMatrix, DVector};
+
+use crate::analysis::generalized_forces::{actuator_columns, external_load_force};
+use crate::analysis::passive::{passive_elements, PassiveElement};
+use crate::dynamics::{self, Data};
+use crate::error::InputError;
+use crate::geometry::{path_geometry, PathScratch};
+use crate::model::{Force, Model};
+use crate::trial::AppliedLoad;
+
+pub use max_force::{thelen_max_active_force, MaxActiveForce};
+pub use qp::{Bound, QpSolution};
+
+/// One frame's result, per actuator in [`StaticOptimizer::actuators`] order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SoFrame {
+    /// x: activations (muscles) and controls (other actuators), dimensionless.
+    pub activation: Vec<f64>,
+    /// x·Fmax (N; N·m for torque and coordinate actuators).
+    pub force: Vec<f64>,
+    /// Fmax (N; N·m).
+    pub max_force: Vec<f64>,
+    /// Σ x² over every actuator, and over the muscles only.
+    pub objective: f64,
+    pub objective_muscles: f64,
+    /// M·u̇ − G − C − F_ext − F_passive per coordinate (N·m or N).
+    pub tau_required: Vec<f64>,
+    /// Σ R·F − τ_required per coordinate at the solution (N·m or N).
+    pub eom_residual: Vec<f64>,
+    /// Per muscle (the muscles of `actuators`, in order): path length (m), lengthening speed
+    /// (m/s) and the force-capacity quantities.
+    pub muscles: Vec<MuscleCapacity>,
+    pub solution: QpSolution,
+}
+
+/// A muscle's path and force capacity at a frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MuscleCapacity {
+    pub mtu_length: f64,
+    pub mtu_lengthening_speed: f64,
+    pub capacity: MaxActiveForce,
+}
+
+/// The static optimization of one model: its actuators and workspaces, reused frame after
+/// frame (one per thread).
+pub struct StaticOptimizer<'m> {
+    model: &'m Model,
+    actuators: Vec<usize>,
+    passive: Vec<PassiveElement>,
+    data: Data,
+    scratch: PathScratch,
+    columns: DMatrix<f64>,
+    external: Vec<f64>,
+}
+
+impl<'m> StaticOptimizer<'m> {
+    /// Checks that the model is one this static optimization solves as OpenSim does: every
+    /// muscle a Thelen2003Muscle (the class whose force capacity is implemented), no locked or
+    /// coupled coordinates, at least one actuator.
+    pub fn new(model: &'m Model) -> Result<Self, InputError> {
+        let actuators: Vec<usize> = (0..model.forces.len())
+            .filter(|&i| model.forces[i].applies_force && model.forces[i].force.is_actuator())
+            .collect();
+        if actuators.is_empty() {
+            return Err(InputError::new(
+                "no-actuators",
+                "the model has no actuators to optimize",
+            )
+            .with_hint("static optimization distributes the joint moments over the model's muscles and the actuator file's reserves"));
+        }
+        let unsupported: Vec<String> = actuators
+            .iter()
+            .filter_map(|&i| {
+                let f = &model.forces[i];
+                match &f.force {
+                    Force::Muscle { parameters, .. } if parameters.thelen.is_none() => {
+                        Some(format!("{} ({})", f.name, f.class))
+                    }
+                    _ => None,
+                }
+            })
+            .collect();
+        if !unsupported.is_empty() {
+            return Err(InputError::new(
+                "unsupported-muscle-class",
+                format!(
+                    "static optimization computes the force capacity of Thelen2003Muscle only; {} muscle(s) of other classes: {}",
+                    unsupported.len(),
+                    cut_list(&unsupported)
+                ),
+            )
+            .with_hint("give the muscle forces instead (--forces), or use a model with Thelen2003Muscles"));
+        }
+        let constrained: Vec<&str> = model
+            .coordinates
+            .iter()
+            .filter(|c| c.locked || c.prescribed)
+            .map(|c| c.name.as_str())
+            .chain(
+                model
+                    .enforced_couplers()
+                    .map(|c| model.coordinates[c.dependent].name.as_str()),
+            )
+            .collect();
+        if !constrained.is_empty() {
+            return Err(InputError::new(
+                "unsupported-constraints",
+                format!(
+                    "static optimization does not handle locked, prescribed or coupled coordinates yet: {}",
+                    constrained.join(", ")
+                ),
+            )
+            .with_hint("give the muscle forces instead (--forces)"));
+        }
+        let passive = passive_elements(model)
+            .into_iter()
+            .map(|f| PassiveElement::new(model, f))
+            .collect::<Result<_, _>>()?;
+        let n = model.n_coordinates();
+        Ok(StaticOptimizer {
+            model,
+            columns: DMatrix::zeros(n, actuators.len()),
+            actuators,
+            passive,
+            data: Data::new(model),
+            scratch: PathScratch::new(),
+            external: vec![0.0; n],
+        })
+    }
+
+    /// The optimized actuators (indices into the model's forces), in ForceSet order.
+    pub fn actuators(&self) -> &[usize] {
+        &self.actuators
+    }
+
+    /// The workspace at the last solved frame's state.
+    pub fn data(&self) -> &Data {
+        &self.data
+    }
+
+    /// Solves one frame at (q, u) with target accelerations `udot` and the measured `loads`.
+    /// `time` is only used in messages.
+    pub fn solve(
+        &mut self,
+        q: &[f64],
+        u: &[f64],
+        udot: &[f64],
+        loads: &[AppliedLoad],
+        time: f64,
+    ) -> Result<SoFrame, InputError> {
+        let m = self.model;
+        let n = m.n_coordinates();
+        let d = &mut self.data;
+        dynamics::update_positions(m, d, q);
+        dynamics::update_velocities(m, d, u);
+        let mut tau = DVector::zeros(n);
+        dynamics::inverse_dynamics(m, d, udot, &mut tau);
+        external_load_force(d, loads, &mut self.external);
+        for (t, e) in tau.iter_mut().zip(&self.external) {
+            *t -= e;
+        }
+        for p in &self.passive {
+            let k = p.coordinate();
+            tau[k] -= p.force(q[k], u[k]);
+        }
+
+        actuator_columns(
+            m,
+            d,
+            q,
+            &self.actuators,
+            &mut self.scratch,
+            &mut self.columns,
+        );
+        let na = self.actuators.len();
+        let mut max_force = vec![0.0; na];
+        let mut muscles = Vec::new();
+        for (j, &a) in self.actuators.iter().enumerate() {
+            let f = &m.forces[a];
+            max_force[j] = match &f.force {
+                Force::Muscle {
+                    path, parameters, ..
+                } => {
+                    let g = path_geometry(m, d, path, q, Some(u), &mut self.scratch, None);
+                    let curves = parameters.thelen.as_ref().expect("checked in new");
+                    let capacity = thelen_max_active_force(
+                        parameters,
+                        curves,
+                        g.length,
+                        g.lengthening_speed,
+                    )
+                    .map_err(|e| {
+                        InputError::new(
+                            "force-velocity-diverged",
+                            format!(
+                                "at t = {time} s the force-velocity curve of muscle {} cannot be inverted at normalized fiber velocity {:.6} (as OpenSim's Thelen2003Muscle, which throws)",
+                                f.name, e.normalized_fiber_velocity
+                            ),
+                        )
+                        .with_hint("check the speeds (units, filtering) at that time")
+                    })?;
+                    muscles.push(MuscleCapacity {
+                        mtu_length: g.length,
+                        mtu_lengthening_speed: g.lengthening_speed,
+                        capacity,
+                    });
+                    capacity.max_force
+                }
+                other => other
+                    .optimal_force()
+                    .expect("actuators have an optimal force"),
+            };
+        }
+        let mut a = self.columns.clone();
+        for (j, &fmax) in max_force.iter().enumerate() {
+            a.column_mut(j).scale_mut(fmax);
+        }
+        let (lo, hi): (Vec<f64>, Vec<f64>) = self
+            .actuators
+            .iter()
+            .map(|&i| (m.forces[i].control_range[0], m.forces[i].control_range[1]))
+            .unzip();
+        let solution = qp::solve(&a, tau.as_slice(), &lo, &hi);
+        let x = solution.x.clone();
+        let force: Vec<f64> = x.iter().zip(&max_force).map(|(x, f)| x * f).collect();
+        let eom = &a * DVector::from_column_slice(&x) - &tau;
+        let objective = x.iter().map(|v| v * v).sum();
+        let objective_muscles = self
+            .actuators
+            .iter()
+            .zip(&x)
+            .filter(|(&i, _)| m.forces[i].force.is_muscle())
+            .map(|(_, v)| v * v)
+            .sum();
+        Ok(SoFrame {
+            activation: x,
+            force,
+            max_force,
+            objective,
+            objective_muscles,
+            tau_required: tau.as_slice().to_vec(),
+            eom_residual: eom.as_slice().to_vec(),
+            muscles,
+            solution,
+        })
+    }
+}
+
+/// The first few items of a list, and how many more.
+fn cut_list(items: &[String]) -> String {
+    let shown: Vec<&str> = items.iter().take(5).map(String::as_str).collect();
+    if items.len() > shown.len() {
+        format!(
+            "{}, and {} more",
+            shown.join(", "),
+            items.len() - shown.len()
+        )
+    } else {
+        shown.join(", ")
+    }
+}

@@ -1,0 +1,342 @@
+//! `gaitdecomp static-optimization`: OpenSim's Static Optimization on a trial (muscle
+//! activations and forces from the motion and the ground reaction), JSON on stdout in the
+//! layout of ../shared/reference/*/static_optimization.json; optionally the `_activation.sto`
+//! and `_force.sto` files OpenSim writes.
+
+use std::path::PathBuf;
+
+use serde_json::{json, Map, Value};
+
+use crate::analysis::static_optimization::{Bound, SoFrame, StaticOptimizer};
+use crate::commands::evaluate::load_model;
+use crate::commands::iaa::{read_inputs, select_rows, IaaArgs, TrialInputs};
+use crate::dynamics::{self, Data};
+use crate::error::{Error, InputError};
+use crate::io::external_loads::ExternalLoads;
+use crate::io::storage::{AngleUnit, Storage};
+use crate::model::{Force, Model};
+use crate::trial::LoadSplines;
+
+/// The inputs of a static optimization.
+#[derive(Debug, Clone, Default)]
+pub struct StaticOptimizationArgs {
+    pub model: PathBuf,
+    pub actuators: Option<PathBuf>,
+    pub kinematics: PathBuf,
+    pub speeds: Option<PathBuf>,
+    pub accelerations: Option<PathBuf>,
+    /// When u and u̇ are derived from q: the low-pass cutoff (Hz), None: no filter.
+    pub filter_hz: Option<f64>,
+    pub external_loads: PathBuf,
+    pub from: Option<f64>,
+    pub to: Option<f64>,
+    pub times: Vec<f64>,
+    pub angles: Option<AngleUnit>,
+    /// Also write `<trial>_StaticOptimization_activation.sto` and `_force.sto` here.
+    pub sto: Option<PathBuf>,
+}
+
+/// One solved frame and the row it was solved at.
+pub struct SolvedFrame {
+    pub row: usize,
+    pub frame: SoFrame,
+}
+
+/// A static optimization over chosen rows of a trial.
+pub struct StaticOptimizationRun {
+    pub inputs: TrialInputs,
+    pub actuators: Vec<usize>,
+    pub frames: Vec<SolvedFrame>,
+}
+
+/// Reads the inputs: q and u as given with u̇ from the spline of u (OpenSim's own), or q, u
+/// and u̇ as given, or u and u̇ derived from q as the other analyses derive them.
+pub fn read(args: &StaticOptimizationArgs) -> Result<TrialInputs, Error> {
+    let iaa = IaaArgs {
+        model: args.model.clone(),
+        actuators: args.actuators.clone(),
+        kinematics: args.kinematics.clone(),
+        speeds: args.speeds.clone(),
+        accelerations: args.accelerations.clone(),
+        filter_hz: args.filter_hz,
+        external_loads: args.external_loads.clone(),
+        angles: args.angles,
+        ..IaaArgs::default()
+    };
+    match (&args.speeds, &args.accelerations) {
+        (Some(u), None) => {
+            let model = load_model(&args.model, args.actuators.as_deref())?;
+            let q = Storage::read(&args.kinematics)?;
+            let external = ExternalLoads::read(&args.external_loads)?;
+            TrialInputs::from_speeds(model, q, Storage::read(u)?, external, &iaa)
+        }
+        (None, Some(_)) => Err(InputError::new(
+            "missing-input",
+            "accelerations were given without speeds",
+        )
+        .at("--speeds")
+        .with_hint("give the speeds too (u̇ is then used as given), or only the speeds (u̇ from their spline, as OpenSim), or neither (both derived from q)")
+        .into()),
+        _ => read_inputs(&iaa),
+    }
+}
+
+/// Solves the rows of `inputs` chosen by `from`/`to`/`times`.
+pub fn solve(
+    inputs: TrialInputs,
+    from: Option<f64>,
+    to: Option<f64>,
+    times: &[f64],
+) -> Result<StaticOptimizationRun, Error> {
+    let kin = &inputs.kinematics;
+    let rows = select_rows(kin, from, to, times)?;
+    let span = [kin.time[rows[0]], kin.time[rows[rows.len() - 1]]];
+    let loads = LoadSplines::fit(&inputs.model, &inputs.external, span)?;
+    let udot = kin
+        .udot
+        .as_ref()
+        .expect("static optimization inputs have u̇");
+    let mut optimizer = StaticOptimizer::new(&inputs.model)?;
+    let mut poses = Data::new(&inputs.model);
+    let (mut applied, mut norms) = (Vec::new(), Vec::new());
+    let mut frames = Vec::with_capacity(rows.len());
+    for &r in &rows {
+        let t = kin.time[r];
+        dynamics::update_positions(&inputs.model, &mut poses, &kin.q[r]);
+        loads.evaluate(t, &poses, &mut applied, &mut norms);
+        let frame = optimizer
+            .solve(&kin.q[r], &kin.u[r], &udot[r], &applied, t)
+            .map_err(|e| e.at(format!("kinematics row {r} (t = {t} s)")))?;
+        frames.push(SolvedFrame { row: r, frame });
+    }
+    let actuators = optimizer.actuators().to_vec();
+    Ok(StaticOptimizationRun {
+        inputs,
+        actuators,
+        frames,
+    })
+}
+
+/// Reads, solves, reports (and writes the .sto files when asked).
+pub fn run(args: &StaticOptimizationArgs) -> Result<(Value, Vec<String>), Error> {
+    let inputs = read(args)?;
+    let run = solve(inputs, args.from, args.to, &args.times)?;
+    let mut warnings = run.inputs.warnings.clone();
+    let not_optimal = run
+        .frames
+        .iter()
+        .filter(|f| !f.frame.solution.optimal)
+        .count();
+    if not_optimal > 0 {
+        warnings.push(format!(
+            "{not_optimal} of {} frames were not solved to a verified optimum (see frames[].convergence)",
+            run.frames.len()
+        ));
+    }
+    if let Some(dir) = &args.sto {
+        write_sto(&run, dir, &trial_name(&args.kinematics))?;
+    }
+    Ok((report(&run), warnings))
+}
+
+fn trial_name(kinematics: &std::path::Path) -> String {
+    let stem = kinematics
+        .file_stem()
+        .and_then(|s| s.to_str())
+        .unwrap_or("trial");
+    let stem = stem
+        .strip_suffix("_Kinematics_q")
+        .or_else(|| stem.strip_suffix("_ik"))
+        .unwrap_or(stem);
+    stem.to_string()
+}
+
+fn kind(model: &Model, i: usize) -> &'static str {
+    model.forces[i].actuator_kind().unwrap_or("actuator")
+}
+
+fn finite_or_null(v: f64) -> Value {
+    if v.is_finite() {
+        json!(v)
+    } else {
+        Value::Null
+    }
+}
+
+/// The JSON document (layout of the OpenSim reference `static_optimization.json`).
+pub fn report(run: &StaticOptimizationRun) -> Value {
+    let m = &run.inputs.model;
+    let k = &run.inputs.kinematics;
+    let coords: Vec<&str> = m.coordinates.iter().map(|c| c.name.as_str()).collect();
+    let by_coordinate = |v: &[f64]| -> Value {
+        Value::Object(
+            coords
+                .iter()
+                .zip(v)
+                .map(|(c, x)| (c.to_string(), json!(x)))
+                .collect(),
+        )
+    };
+    let actuators: Vec<Value> = run
+        .actuators
+        .iter()
+        .map(|&i| {
+            let f = &m.forces[i];
+            let mut a = Map::new();
+            a.insert("name".into(), json!(f.name));
+            a.insert("class".into(), json!(f.class));
+            a.insert("kind".into(), json!(kind(m, i)));
+            a.insert("min_control".into(), finite_or_null(f.control_range[0]));
+            a.insert("max_control".into(), finite_or_null(f.control_range[1]));
+            if !f.force.is_muscle() {
+                a.insert("optimal_force".into(), json!(f.force.optimal_force()));
+            }
+            if let Force::CoordinateActuator { coordinate, .. } = f.force {
+                a.insert("coordinate".into(), json!(m.coordinates[coordinate].name));
+            }
+            Value::Object(a)
+        })
+        .collect();
+    let names: Vec<&str> = run
+        .actuators
+        .iter()
+        .map(|&i| m.forces[i].name.as_str())
+        .collect();
+    let mut worst_eom = 0.0f64;
+    let frames: Vec<Value> = run
+        .frames
+        .iter()
+        .map(|sf| {
+            let f = &sf.frame;
+            let s = &f.solution;
+            let scale = f.tau_required.iter().map(|v| v.abs()).fold(1.0, f64::max);
+            let eom = f.eom_residual.iter().map(|v| v.abs()).fold(0.0, f64::max);
+            worst_eom = worst_eom.max(eom / scale);
+            let at = |b: Bound| -> Vec<&str> {
+                names
+                    .iter()
+                    .zip(&s.bound)
+                    .filter(|(_, x)| **x == b)
+                    .map(|(n, _)| *n)
+                    .collect()
+            };
+            let muscle_field = |g: &dyn Fn(&crate::analysis::static_optimization::MuscleCapacity) -> Option<f64>| -> Value {
+                f.muscles.iter().map(|c| g(c).map_or(Value::Null, |v| json!(v))).collect()
+            };
+            json!({
+                "time_s": k.time[sf.row],
+                "kinematics_row": sf.row,
+                "activation": f.activation,
+                "force": f.force,
+                "max_force": f.max_force,
+                "objective": f.objective,
+                "objective_muscles": f.objective_muscles,
+                "at_bound": {"lower": at(Bound::Lower), "upper": at(Bound::Upper)},
+                "tau_required": by_coordinate(&f.tau_required),
+                "eom_residual": by_coordinate(&f.eom_residual),
+                "convergence": {
+                    "optimal": s.optimal,
+                    "note": s.note,
+                    "interior_point": {"solver": "clarabel", "status": s.interior_point_status, "iterations": s.interior_point_iterations},
+                    "active_set_steps": s.active_set_steps,
+                    "primal_residual": s.primal_residual,
+                    "eom_residual_max_abs": eom,
+                    "eom_residual_relative": eom / scale,
+                    "bound_violation": s.bound_violation,
+                    "min_bound_multiplier": finite_or_null(s.min_bound_multiplier),
+                },
+                "muscles": {
+                    "mtu_length_m": muscle_field(&|c| Some(c.mtu_length)),
+                    "mtu_lengthening_speed_m_s": muscle_field(&|c| Some(c.mtu_lengthening_speed)),
+                    "fiber_length_m": muscle_field(&|c| Some(c.capacity.fiber_length)),
+                    "fiber_velocity_m_s": muscle_field(&|c| c.capacity.fiber_velocity),
+                    "pennation_angle_rad": muscle_field(&|c| c.capacity.pennation_angle),
+                    "active_force_length_multiplier": muscle_field(&|c| c.capacity.active_force_length),
+                    "force_velocity_multiplier": muscle_field(&|c| c.capacity.force_velocity),
+                    "max_active_force_N": muscle_field(&|c| Some(c.capacity.max_force)),
+                },
+            })
+        })
+        .collect();
+    let optimal = run
+        .frames
+        .iter()
+        .filter(|f| f.frame.solution.optimal)
+        .count();
+    json!({
+        "generator": {"software": "gaitdecomp", "version": env!("CARGO_PKG_VERSION"), "analysis": "static optimization"},
+        "settings": {
+            "objective": "sum of squared activations and controls over every actuator (activation_exponent 2)",
+            "constraints": "sum_i R_i Fmax_i x_i = M u̇ − G − C − F_ext − F_passive on every coordinate",
+            "max_force": "muscles: rigid-tendon active fiber force along the tendon at activation 1 (Thelen2003Muscle, as OpenSim's use_muscle_physiology); other actuators: optimal_force",
+            "not_included": ["passive fiber force", "tendon compliance", "muscle states"],
+            "solver": "clarabel (interior point), then the exact active-set finish (see convergence)",
+            "kinematics": run.inputs.processing,
+        },
+        "coordinates": coords,
+        "actuators": actuators,
+        "frames": frames,
+        "checks": {
+            "frames": run.frames.len(),
+            "optimal_frames": optimal,
+            "eom_residual_max_relative": worst_eom,
+        },
+    })
+}
+
+/// OpenSim's `<trial>_StaticOptimization_activation.sto` and `_force.sto` (one column per
+/// actuator, in order; `inDegrees=no`).
+fn write_sto(run: &StaticOptimizationRun, dir: &std::path::Path, trial: &str) -> Result<(), Error> {
+    std::fs::create_dir_all(dir).map_err(|e| {
+        Error::from(
+            InputError::new(
+                "cannot-write",
+                format!("cannot create {}: {e}", dir.display()),
+            )
+            .at("--sto"),
+        )
+    })?;
+    let m = &run.inputs.model;
+    let names: Vec<&str> = run
+        .actuators
+        .iter()
+        .map(|&i| m.forces[i].name.as_str())
+        .collect();
+    for (suffix, pick) in [
+        (
+            "activation",
+            (|f: &SoFrame| f.activation.clone()) as fn(&SoFrame) -> Vec<f64>,
+        ),
+        ("force", |f: &SoFrame| f.force.clone()),
+    ] {
+        let name = format!("{trial}_StaticOptimization_{suffix}");
+        let mut text = format!(
+            "{name}\nversion=1\nnRows={}\nnColumns={}\ninDegrees=no\nendheader\ntime\t{}\n",
+            run.frames.len(),
+            names.len() + 1,
+            names.join("\t")
+        );
+        for sf in &run.frames {
+            let values: Vec<String> = pick(&sf.frame)
+                .iter()
+                .map(|v| format!("{v:.15e}"))
+                .collect();
+            text += &format!(
+                "{:.15e}\t{}\n",
+                run.inputs.kinematics.time[sf.row],
+                values.join("\t")
+            );
+        }
+        let path = dir.join(format!("{name}.sto"));
+        std::fs::write(&path, text).map_err(|e| {
+            Error::from(
+                InputError::new(
+                    "cannot-write",
+                    format!("cannot write {}: {e}", path.display()),
+                )
+                .at("--sto"),
+            )
+        })?;
+    }
+    Ok(())
+}
