@@ -10,27 +10,13 @@ use gaitdecomp::analysis::groups::{muscle_groups, GroupOverrides, MuscleInfo, Si
 use gaitdecomp::model::{parse_osim, Model};
 use serde_json::Value;
 
-/// `../shared` beside the crate root, read in place. When it is absent, prints
-/// `skipped: <test>: ../shared absent` and returns None, unless `GAITDECOMP_REQUIRE_SHARED=1`
-/// (then the test fails).
-fn shared(test: &str) -> Option<PathBuf> {
-    let dir = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared"));
-    if dir.is_dir() {
-        return Some(dir);
-    }
-    if std::env::var("GAITDECOMP_REQUIRE_SHARED").is_ok_and(|v| v == "1") {
-        panic!(
-            "{test}: GAITDECOMP_REQUIRE_SHARED=1 but {} does not exist",
-            dir.display()
-        );
-    }
-    // straight to the process's stderr, past the harness's capture
-    use std::io::Write;
-    let _ = writeln!(
-        std::io::stderr().lock(),
-        "skipped: {test}: ../shared absent"
-    );
-    None
+mod common;
+
+/// `../shared` beside the crate root, read in place: [`common::shared_dir`] (when it is absent:
+/// `skipped: <test>: …` on stderr, the test recorded for the end-of-run count, and None, unless
+/// `GAITDECOMP_REQUIRE_SHARED=1`, which fails the test).
+fn shared() -> Option<PathBuf> {
+    common::shared_dir()
 }
 
 /// A leg of pin joints (pelvis → femur → tibia → talus, and a patella on the femur), with the
@@ -202,7 +188,7 @@ fn flexion_sign_of_the_built_in_model() {
 
 #[test]
 fn flexion_sign_of_the_legacy_models() {
-    let Some(shared) = shared("flexion_sign_of_the_legacy_models") else {
+    let Some(shared) = shared() else {
         return;
     };
     for model in [
@@ -315,7 +301,7 @@ fn strings(v: &Value) -> Vec<String> {
 
 #[test]
 fn rajagopal_groups_equal_the_reference() {
-    let Some(shared) = shared("rajagopal_groups_equal_the_reference") else {
+    let Some(shared) = shared() else {
         return;
     };
     let path = shared.join("reference/rajagopal2016_walk/induced_positions.json");

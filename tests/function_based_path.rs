@@ -319,7 +319,15 @@ fn moco_walk_paths_agree_with_opensim() {
     };
     let o = oracle();
     let Some(walk) = o.get("moco_walk") else {
-        println!("skipped: the oracle was made without ../shared");
+        use std::io::Write;
+        let _ = writeln!(
+            std::io::stderr().lock(),
+            "skipped: moco_walk_paths_agree_with_opensim: the oracle was made without ../shared"
+        );
+        common::record_skip(
+            "moco_walk_paths_agree_with_opensim",
+            "tests/data/function_based_path/oracle.json was made without ../shared",
+        );
         return;
     };
     let model = parse_osim(&moco_walk_model_text(&shared)).unwrap();
