@@ -287,6 +287,11 @@ components:
         enabled: {type: boolean, description: 'false: q is not filtered (the CLI''s --no-filter; then give no cutoff_Hz); default true.'}
         cutoff_Hz: {type: number, exclusiveMinimum: 0, description: 'Cutoff frequency (Hz), default 6 (the CLI''s --filter-hz). Positive and below 0.802 × the Nyquist frequency of the kinematics (0.401 × their sampling rate, e.g. 24.06 Hz at 60 Hz): each pass filters at cutoff / 0.802, which must stay below Nyquist; otherwise 422 bad-filter at /filter/cutoff_Hz.'}
     ActuatorForces:
+      description: 'The actuator forces: given as series, or computed by static optimization.'
+      oneOf:
+        - $ref: '#/components/schemas/ActuatorForceSeries'
+        - $ref: '#/components/schemas/ForcesFrom'
+    ActuatorForceSeries:
       type: object
       additionalProperties: false
       required: [time_s, forces_N]
@@ -294,6 +299,13 @@ components:
       properties:
         time_s: {type: array, items: {type: number}, description: Times (s), strictly increasing, covering the analysed frames.}
         forces_N: {$ref: '#/components/schemas/SeriesMap', description: 'Force per actuator: N for muscles and path/point actuators, N·m for torque and coordinate actuators.'}
+    ForcesFrom:
+      type: object
+      additionalProperties: false
+      required: [from]
+      description: 'Compute the actuator forces instead of sending them: static_optimization = OpenSim 4.6''s Static Optimization at the analysed frames (sum of squared activations and controls over every actuator, subject to the equations of motion at the request''s q, u, u̇; Thelen2003Muscle force capacity with a rigid tendon, activations 0.01..1). The answer then has a "forces" block (estimated: true, the method, per-frame convergence, the reserves'' share, activations and forces) and says so in its warnings where the reserves carry more than 10 % of the joint moments. Models with other muscle classes, or with locked or coupled coordinates, are refused (422).'
+      properties:
+        from: {type: string, enum: [static_optimization]}
     ExternalForce:
       type: object
       additionalProperties: false
@@ -395,6 +407,7 @@ components:
       description: The `options` part (JSON) of a multipart induced position analysis; the same fields as the JSON request, plus model_id and angle_unit.
       properties:
         model_id: {type: string, description: A registered model id (instead of the model part).}
+        actuator_forces: {$ref: '#/components/schemas/ForcesFrom', description: 'Compute the actuator forces (then send no forces part).'}
         angle_unit: {type: string, enum: [deg, rad], description: 'Unit of the files'' rotational columns (MotionType Rotational; Coupled columns are always rad), overriding their inDegrees header (checked against the data).'}
         contact: {$ref: '#/components/schemas/Contact'}
         filter: {$ref: '#/components/schemas/Filter'}
@@ -413,6 +426,7 @@ components:
       description: The `options` part (JSON) of a multipart induced acceleration analysis; the same fields as the JSON request, plus model_id and angle_unit.
       properties:
         model_id: {type: string, description: A registered model id (instead of the model part).}
+        actuator_forces: {$ref: '#/components/schemas/ForcesFrom', description: 'Compute the actuator forces (then send no forces part).'}
         angle_unit: {type: string, enum: [deg, rad], description: 'Unit of the files'' rotational columns (MotionType Rotational; Coupled columns are always rad), overriding their inDegrees header (checked against the data).'}
         contact: {$ref: '#/components/schemas/Contact'}
         filter: {$ref: '#/components/schemas/Filter'}

@@ -58,7 +58,7 @@ struct IaaFlags {
     /// When speeds and accelerations are derived from q: do not filter q
     #[arg(long)]
     no_filter: bool,
-    /// Actuator forces by name (N; N·m for torque/coordinate actuators), e.g. CMC Actuation_force.sto
+    /// Actuator forces by name (N; N·m for torque/coordinate actuators), e.g. CMC Actuation_force.sto; or `static-optimization` to compute them (OpenSim's Static Optimization at the analysed frames; a file of that name: ./static-optimization)
     #[arg(long)]
     forces: Option<PathBuf>,
     /// ExternalLoads .xml (its datafile beside it)
@@ -102,7 +102,11 @@ impl IaaFlags {
             speeds: self.speeds,
             accelerations: self.accelerations,
             filter_hz: (!self.no_filter).then_some(self.filter_hz),
-            forces: self.forces,
+            estimate_forces: self.forces.as_deref()
+                == Some(std::path::Path::new("static-optimization")),
+            forces: self
+                .forces
+                .filter(|p| p.as_path() != std::path::Path::new("static-optimization")),
             external_loads: self.external_loads,
             contact: match self.contact {
                 Contact::Rolling => ContactModel::Rolling,
@@ -316,8 +320,13 @@ enum Command {
     },
     /// Write the built-in model's swing fixture trial (OpenSim files + JSON) into a folder.
     MakeFixture {
-        #[arg(long, default_value = "fixtures/trials/default_swing")]
+        /// Folder to write the trial's files into (created if needed); the repository's own
+        /// fixture is fixtures/trials/default_swing
+        #[arg(long)]
         out: PathBuf,
+        /// Overwrite files that already exist in --out (without it, existing files are refused)
+        #[arg(long)]
+        force: bool,
     },
     /// Time the induced acceleration analysis per frame (model and files read once).
     BenchIaa {
@@ -329,6 +338,7 @@ enum Command {
         /// Measuring time per repetition (s)
         #[arg(long, default_value_t = 1.0)]
         seconds: f64,
+        /// Repetitions of the measurement (the median, min and max time per frame are reported)
         #[arg(long, default_value_t = 5)]
         repetitions: usize,
     },
@@ -336,31 +346,55 @@ enum Command {
     Serve(ServeFlags),
     /// Time the numeric core per frame on a model and trial (one core).
     Bench {
+        /// OpenSim model (.osim)
         #[arg(long)]
         model: PathBuf,
+        /// Generalized coordinates (.sto/.mot); every row is a frame of the benchmark
         #[arg(long)]
         kinematics: PathBuf,
+        /// Generalized speeds (.sto), same time grid
         #[arg(long)]
         speeds: Option<PathBuf>,
         /// Measuring time per repetition (s)
         #[arg(long, default_value_t = 1.0)]
         seconds: f64,
+        /// Repetitions of the measurement (the median, min and max time per frame are reported)
         #[arg(long, default_value_t = 5)]
         repetitions: usize,
     },
 }
 
-/// `gaitdecomp serve`: the HTTP service until SIGTERM.
+/// `gaitdecomp make-fixture`: the swing fixture's files into `out`; files that exist there are
+/// refused (all named, nothing written) unless `force`.
 fn make_fixture(
     out: &std::path::Path,
+    force: bool,
 ) -> Result<(serde_json::Value, Vec<String>), gaitdecomp::Error> {
     use gaitdecomp::fixture::{generate, trial_files, SwingSettings, DEFAULT_MODEL};
     let fail = |m: String| gaitdecomp::Error::from(gaitdecomp::InputError::new("fixture", m));
+    let at =
+        |m: String| gaitdecomp::Error::from(gaitdecomp::InputError::new("fixture", m).at("--out"));
     let trial = generate(DEFAULT_MODEL, &SwingSettings::default()).map_err(fail)?;
+    let files = trial_files(&trial);
+    let existing: Vec<String> = files
+        .iter()
+        .map(|(name, _)| out.join(name))
+        .filter(|p| p.exists())
+        .map(|p| p.display().to_string())
+        .collect();
+    if !force && !existing.is_empty() {
+        return Err(at(format!(
+            "{} of the fixture's files already exist and would be overwritten: {}; pass --force \
+             to replace them (regenerating the repository's own fixture: make-fixture --out \
+             fixtures/trials/default_swing --force), or choose another --out",
+            existing.len(),
+            existing.join(", ")
+        )));
+    }
     std::fs::create_dir_all(out)
         .map_err(|e| fail(format!("cannot create {}: {e}", out.display())))?;
     let mut written = Vec::new();
-    for (name, text) in trial_files(&trial) {
+    for (name, text) in files {
         let path = out.join(&name);
         std::fs::write(&path, text)
             .map_err(|e| fail(format!("cannot write {}: {e}", path.display())))?;
@@ -518,7 +552,7 @@ fn main() -> ExitCode {
             angles: angle_unit(angles),
             sto,
         }),
-        Command::MakeFixture { out } => make_fixture(&out),
+        Command::MakeFixture { out, force } => make_fixture(&out, force),
         Command::BenchIaa {
             iaa,
             threads,
@@ -558,5 +592,39 @@ fn main() -> ExitCode {
             eprintln!("error: {e}");
             ExitCode::from(2)
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use clap::CommandFactory;
+
+    /// `gaitdecomp <command> --help` describes every option: none without a help text.
+    #[test]
+    fn every_option_of_every_command_has_a_help_text() {
+        let cli = super::Cli::command();
+        let mut missing = Vec::new();
+        let mut count = 0;
+        for sub in cli.get_subcommands() {
+            for arg in sub.get_arguments() {
+                count += 1;
+                let text = arg
+                    .get_help()
+                    .or(arg.get_long_help())
+                    .map(|h| h.to_string());
+                if text.is_none_or(|t| t.trim().is_empty()) {
+                    missing.push(format!(
+                        "gaitdecomp {} --{}",
+                        sub.get_name(),
+                        arg.get_long().unwrap_or(arg.get_id().as_str())
+                    ));
+                }
+            }
+        }
+        assert!(count > 50, "only {count} options seen");
+        assert!(
+            missing.is_empty(),
+            "options without a help text: {missing:#?}"
+        );
     }
 }

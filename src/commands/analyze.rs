@@ -21,6 +21,7 @@ use crate::commands::iaa::{
     problem_for_rows, problem_sharing_loads, read_inputs, run_problem_parallel,
     run_problems_parallel, IaaArgs, IaaProblem, IaaRun, TrialInputs,
 };
+use crate::commands::static_optimization::estimated_forces;
 use crate::dynamics::{self, Data};
 use crate::error::{Error, InputError};
 use crate::geometry::PathScratch;
@@ -694,7 +695,25 @@ pub fn analyze(
     }
     let no_forces_note = "no actuator forces given (--forces; the service's forces): only the \
         decomposition by net joint moment (joint_moment_decomposition) is computed; per-muscle \
-        induced positions, muscle groups and per-unit-force values need the actuator forces";
+        induced positions, muscle groups and per-unit-force values need the actuator forces \
+        (give them, or let static optimization estimate them: --forces static-optimization)";
+    if forces.is_some() && args.iaa.estimate_forces {
+        return Err(InputError::new(
+            "conflicting-forces",
+            "actuator forces were given and also asked to be estimated by static optimization",
+        )
+        .with_hint("give the forces, or ask for static optimization, not both")
+        .into());
+    }
+    // Forces from static optimization at the analysed rows, when asked for.
+    let estimated = if args.iaa.estimate_forces {
+        let e = estimated_forces(inputs, &chosen.rows)?;
+        warnings.extend(e.warnings.iter().cloned());
+        Some(e)
+    } else {
+        None
+    };
+    let forces = forces.or(estimated.as_ref().map(|e| &e.storage));
     if forces.is_none() {
         warnings.push(no_forces_note.to_string());
     }
@@ -872,6 +891,13 @@ pub fn analyze(
         doc.insert("per_muscle_results".into(), json!(no_forces_note));
     }
     doc.insert("joint_moment_decomposition".into(), Value::Object(jm_doc));
+    doc.insert(
+        "forces".into(),
+        match &estimated {
+            Some(e) => e.report.clone(),
+            None => json!({"estimated": false, "given": forces.is_some()}),
+        },
+    );
 
     // events and processing
     let t0 = inputs.kinematics.time[chosen.rows[0]];
@@ -1090,5 +1116,14 @@ fn summary_text(
         out += &line("net ankle moment (swing)", Some(v));
     }
     out += &line("residual (observed − sum)", get("residual"));
+    let f = &doc["forces"];
+    if f["estimated"] == true {
+        out += &format!(
+            "  muscle forces ESTIMATED by static optimization (not measured): {} of {} frames at a verified optimum; reserves and residuals carry up to {:.0} % of the joint moments (forces)\n",
+            f["optimal_frames"],
+            f["frames"],
+            100.0 * f["reserve_share"]["max"].as_f64().unwrap_or(f64::NAN)
+        );
+    }
     out
 }

@@ -32,8 +32,11 @@ pub struct IaaArgs {
     /// Cutoff (Hz) of the zero-lag Butterworth filter applied to q when u and u̇ are derived;
     /// None = no filtering.
     pub filter_hz: Option<f64>,
-    /// Required unless `joint_moments`.
+    /// Required unless `joint_moments` or `estimate_forces`.
     pub forces: Option<PathBuf>,
+    /// Compute the actuator forces by static optimization at the analysed rows instead of
+    /// reading them (`--forces static-optimization`).
+    pub estimate_forces: bool,
     pub external_loads: PathBuf,
     pub contact: ContactModel,
     /// Default: every body an external load is applied to.
@@ -57,6 +60,7 @@ impl Default for IaaArgs {
             accelerations: None,
             filter_hz: Some(6.0),
             forces: None,
+            estimate_forces: false,
             external_loads: PathBuf::new(),
             contact: ContactModel::Rolling,
             contact_bodies: vec![],
@@ -424,12 +428,32 @@ fn loads_source(inputs: &TrialInputs) -> String {
 
 /// Reads the files of an IAA problem.
 pub fn read_problem(args: &IaaArgs) -> Result<IaaProblem, Error> {
+    read_problem_with_forces(args).map(|(p, _)| p)
+}
+
+/// [`read_problem`], and the `forces` block of the answer when the forces were estimated by
+/// static optimization (`estimate_forces`).
+pub fn read_problem_with_forces(args: &IaaArgs) -> Result<(IaaProblem, Option<Value>), Error> {
     let inputs = read_inputs(args)?;
     let rows = select_rows(&inputs.kinematics, args.from, args.to, &args.times)?;
-    let forces = match (&args.forces, args.joint_moments) {
-        (Some(p), false) => Some(Storage::read(p)?),
-        _ => None,
-    };
+    let mut estimated = None;
+    let forces =
+        match (&args.forces, args.joint_moments, args.estimate_forces) {
+            (Some(_), _, true) => return Err(InputError::new(
+                "conflicting-forces",
+                "actuator forces were given and also asked to be estimated by static optimization",
+            )
+            .at("--forces")
+            .into()),
+            (Some(p), false, false) => Some(Storage::read(p)?),
+            (None, false, true) => {
+                let e = crate::commands::static_optimization::estimated_forces(&inputs, &rows)?;
+                let storage = e.storage.clone();
+                estimated = Some(e);
+                Some(storage)
+            }
+            _ => None,
+        };
     let cut = if args.times.is_empty() {
         interval_cut_warning(&inputs.kinematics, args.from, args.to, &rows)
     } else {
@@ -437,7 +461,11 @@ pub fn read_problem(args: &IaaArgs) -> Result<IaaProblem, Error> {
     };
     let mut problem = problem_for_rows(&inputs, rows, forces.as_ref(), args.joint_moments)?;
     problem.warnings.extend(cut);
-    Ok(problem)
+    let report = estimated.map(|e| {
+        problem.warnings.extend(e.warnings);
+        e.report
+    });
+    Ok((problem, report))
 }
 
 fn contact_settings(
@@ -1059,7 +1087,11 @@ fn v3(v: &Vector3<f64>) -> [f64; 3] {
 
 /// Reads, runs (on `threads` threads) and reports.
 pub fn run(args: &IaaArgs, threads: usize) -> Result<(Value, Vec<String>), Error> {
-    let problem = read_problem(args)?;
+    let (problem, estimated) = read_problem_with_forces(args)?;
     let out = run_problem_parallel(&problem, threads)?;
-    Ok((report(&problem, &out), problem.warnings.clone()))
+    let mut doc = report(&problem, &out);
+    if let (Some(e), Value::Object(d)) = (estimated, &mut doc) {
+        d.insert("forces".into(), e);
+    }
+    Ok((doc, problem.warnings.clone()))
 }

@@ -88,8 +88,22 @@ pub fn solve(
     to: Option<f64>,
     times: &[f64],
 ) -> Result<StaticOptimizationRun, Error> {
+    let rows = select_rows(&inputs.kinematics, from, to, times)?;
+    let (actuators, frames) = solve_rows(&inputs, &rows)?;
+    Ok(StaticOptimizationRun {
+        inputs,
+        actuators,
+        frames,
+    })
+}
+
+/// Solves the kinematics rows `rows` of `inputs` (in order): the optimized actuators (indices
+/// into the model's forces) and each row's frame.
+pub fn solve_rows(
+    inputs: &TrialInputs,
+    rows: &[usize],
+) -> Result<(Vec<usize>, Vec<SolvedFrame>), Error> {
     let kin = &inputs.kinematics;
-    let rows = select_rows(kin, from, to, times)?;
     let span = [kin.time[rows[0]], kin.time[rows[rows.len() - 1]]];
     let loads = LoadSplines::fit(&inputs.model, &inputs.external, span)?;
     let udot = kin
@@ -100,7 +114,7 @@ pub fn solve(
     let mut poses = Data::new(&inputs.model);
     let (mut applied, mut norms) = (Vec::new(), Vec::new());
     let mut frames = Vec::with_capacity(rows.len());
-    for &r in &rows {
+    for &r in rows {
         let t = kin.time[r];
         dynamics::update_positions(&inputs.model, &mut poses, &kin.q[r]);
         loads.evaluate(t, &poses, &mut applied, &mut norms);
@@ -109,11 +123,123 @@ pub fn solve(
             .map_err(|e| e.at(format!("kinematics row {r} (t = {t} s)")))?;
         frames.push(SolvedFrame { row: r, frame });
     }
-    let actuators = optimizer.actuators().to_vec();
-    Ok(StaticOptimizationRun {
-        inputs,
-        actuators,
-        frames,
+    Ok((optimizer.actuators().to_vec(), frames))
+}
+
+/// Forces estimated by static optimization for an analysis: what `--forces` would read from
+/// a file, and what the answer says about how they were found.
+pub struct EstimatedForces {
+    /// The forces by actuator name at the rows' times (N; N·m).
+    pub storage: Storage,
+    /// The `forces` block of the answer: method, convergence, the reserves' share, the
+    /// activations and forces per frame.
+    pub report: Value,
+    pub warnings: Vec<String>,
+}
+
+/// Runs static optimization at `rows` of `inputs` and returns its forces for an analysis of
+/// the same rows (the same q, u, u̇: the forces close the equations of motion the analysis
+/// solves, so the decomposition still adds up).
+pub fn estimated_forces(inputs: &TrialInputs, rows: &[usize]) -> Result<EstimatedForces, Error> {
+    let (actuators, frames) = solve_rows(inputs, rows)?;
+    let m = &inputs.model;
+    let kin = &inputs.kinematics;
+    let names: Vec<String> = actuators
+        .iter()
+        .map(|&i| m.forces[i].name.clone())
+        .collect();
+    let time: Vec<f64> = frames.iter().map(|f| kin.time[f.row]).collect();
+    let columns: Vec<Vec<f64>> = (0..actuators.len())
+        .map(|j| frames.iter().map(|f| f.frame.force[j]).collect())
+        .collect();
+    let storage = Storage::from_columns(
+        "<static optimization>",
+        names.clone(),
+        time.clone(),
+        columns,
+    )
+    .map_err(Error::from)?;
+    // The reserves' and residuals' share of the required generalized forces: per frame,
+    // Σ_k |τ_required,k − τ_muscles,k| / Σ_k |τ_required,k| over the coordinates.
+    let share: Vec<f64> = frames
+        .iter()
+        .map(|f| {
+            let total: f64 = f.frame.tau_required.iter().map(|v| v.abs()).sum();
+            let rest: f64 = f
+                .frame
+                .tau_required
+                .iter()
+                .zip(&f.frame.muscle_generalized_force)
+                .map(|(t, mu)| (t - mu).abs())
+                .sum();
+            if total > 0.0 {
+                rest / total
+            } else {
+                0.0
+            }
+        })
+        .collect();
+    let optimal = frames.iter().filter(|f| f.frame.solution.optimal).count();
+    let eom = frames
+        .iter()
+        .map(|f| {
+            let scale = f
+                .frame
+                .tau_required
+                .iter()
+                .map(|v| v.abs())
+                .fold(1.0, f64::max);
+            f.frame
+                .eom_residual
+                .iter()
+                .map(|v| v.abs())
+                .fold(0.0, f64::max)
+                / scale
+        })
+        .fold(0.0, f64::max);
+    let mut warnings = Vec::new();
+    if optimal < frames.len() {
+        warnings.push(format!(
+            "static optimization: {} of {} frames were not solved to a verified optimum (forces.frames_not_optimal)",
+            frames.len() - optimal,
+            frames.len()
+        ));
+    }
+    let max_share = share.iter().copied().fold(0.0, f64::max);
+    if max_share > 0.1 {
+        warnings.push(format!(
+            "static optimization: the reserves and residuals carry up to {:.0} % of the required joint moments (forces.reserve_share): the muscles alone cannot produce this motion as modelled there",
+            100.0 * max_share
+        ));
+    }
+    let not_optimal: Vec<f64> = frames
+        .iter()
+        .filter(|f| !f.frame.solution.optimal)
+        .map(|f| kin.time[f.row])
+        .collect();
+    let report = json!({
+        "estimated": true,
+        "method": "static optimization as OpenSim 4.6's StaticOptimization: per frame, the sum of squared activations and controls over every actuator, minimised subject to the equations of motion at the analysed q, u, u̇ (muscles: rigid-tendon active force capacity, activations 0.01..1; no passive fiber force, no tendon compliance)",
+        "note": "the actuator forces were not measured or given: they were estimated by static optimization, and the per-muscle results depend on that estimate",
+        "frames": frames.len(),
+        "optimal_frames": optimal,
+        "frames_not_optimal_time_s": not_optimal,
+        "eom_residual_max_relative": eom,
+        "reserve_share": {
+            "definition": "per frame, sum over coordinates of |required generalized force − the muscles' part| / sum of |required generalized force|",
+            "max": max_share,
+            "mean": share.iter().sum::<f64>() / share.len().max(1) as f64,
+            "per_frame": share,
+        },
+        "actuators": names,
+        "time_s": time,
+        "activation": frames.iter().map(|f| f.frame.activation.clone()).collect::<Vec<_>>(),
+        "force": frames.iter().map(|f| f.frame.force.clone()).collect::<Vec<_>>(),
+    });
+    Ok(EstimatedForces {
+        storage,
+        report,
+        warnings,
     })
 }
 
@@ -317,12 +443,9 @@ fn write_sto(run: &StaticOptimizationRun, dir: &std::path::Path, trial: &str) ->
             names.join("\t")
         );
         for sf in &run.frames {
-            let values: Vec<String> = pick(&sf.frame)
-                .iter()
-                .map(|v| format!("{v:.15e}"))
-                .collect();
+            let values: Vec<String> = pick(&sf.frame).iter().map(|v| format!("{v:e}")).collect();
             text += &format!(
-                "{:.15e}\t{}\n",
+                "{:e}\t{}\n",
                 run.inputs.kinematics.time[sf.row],
                 values.join("\t")
             );

@@ -16,8 +16,8 @@ use crate::service::error::{parse_json, ApiError};
 use crate::service::models::Registry;
 use crate::service::request::{
     iaa_job, locate, parse_inline_at, positions_args, trial_inputs, AngleUnitJson, ContactJson,
-    EventsJson, FilterJson, GroupsJson, IaaJob, IntegrationJson, IntervalJson, Limits,
-    PositionsJob, PositionsOptions, Prepared, SideJson,
+    EventsJson, FilterJson, ForcesFromJson, GroupsJson, IaaJob, IntegrationJson, IntervalJson,
+    Limits, PositionsJob, PositionsOptions, Prepared, SideJson,
 };
 use crate::Error;
 
@@ -94,6 +94,8 @@ fn check_part_type(name: &str, ct: Option<String>) -> Result<(), ApiError> {
 #[serde(deny_unknown_fields)]
 pub struct MultipartOptions {
     pub model_id: Option<String>,
+    /// `{"from": "static_optimization"}`: compute the actuator forces (no `forces` part).
+    pub actuator_forces: Option<ForcesFromOnly>,
     pub angle_unit: Option<AngleUnitJson>,
     pub contact: Option<ContactJson>,
     pub filter: Option<FilterJson>,
@@ -113,6 +115,8 @@ pub struct MultipartOptions {
 #[serde(deny_unknown_fields)]
 pub struct IaaMultipartOptions {
     pub model_id: Option<String>,
+    /// `{"from": "static_optimization"}`: compute the actuator forces (no `forces` part).
+    pub actuator_forces: Option<ForcesFromOnly>,
     pub angle_unit: Option<AngleUnitJson>,
     pub contact: Option<ContactJson>,
     pub filter: Option<FilterJson>,
@@ -120,8 +124,17 @@ pub struct IaaMultipartOptions {
     pub joint_moments: Option<bool>,
 }
 
+/// The options part's `actuator_forces`: only where they come from (the forces themselves
+/// are the `forces` part).
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ForcesFromOnly {
+    pub from: ForcesFromJson,
+}
+
 /// The options both analyses read while preparing the inputs.
 struct Common<'a> {
+    estimate_forces: bool,
     model_id: &'a Option<String>,
     angle_unit: Option<AngleUnitJson>,
     contact: &'a Option<ContactJson>,
@@ -317,6 +330,12 @@ impl Parts {
             }
         }
         let forces = match self.parts.get("forces") {
+            Some(_) if o.estimate_forces => {
+                return Err(bad(
+                    "part 'forces' is given and options.actuator_forces asks for the forces to be computed: send one or the other",
+                    Some("forces"),
+                ))
+            }
             Some(t) => Some(Storage::parse(t, "forces").map_err(|e| lib(e.into()))?),
             None => None,
         };
@@ -330,6 +349,7 @@ impl Parts {
         let external = ExternalLoads::from_parts(specs, data).map_err(|e| lib(e.into()))?;
         let mut iaa = IaaArgs {
             angles: o.angle_unit.map(|a| a.unit()),
+            estimate_forces: o.estimate_forces,
             ..IaaArgs::default()
         };
         crate::service::request::apply_contact(o.contact, &mut iaa, "options#")
@@ -343,6 +363,7 @@ impl Parts {
                 model_name,
                 inputs,
                 forces,
+                estimate_forces: o.estimate_forces,
                 options_at: "options#",
             },
             iaa,
@@ -357,6 +378,7 @@ impl Parts {
     ) -> Result<PositionsJob, ApiError> {
         let options: MultipartOptions = self.options()?;
         let common = Common {
+            estimate_forces: options.actuator_forces.is_some(),
             model_id: &options.model_id,
             angle_unit: options.angle_unit,
             contact: &options.contact,
@@ -387,6 +409,7 @@ impl Parts {
     pub fn into_iaa_job(self, registry: &Registry, limits: &Limits) -> Result<IaaJob, ApiError> {
         let options: IaaMultipartOptions = self.options()?;
         let common = Common {
+            estimate_forces: options.actuator_forces.is_some(),
             model_id: &options.model_id,
             angle_unit: options.angle_unit,
             contact: &options.contact,
@@ -400,9 +423,9 @@ impl Parts {
             "options#",
         )
         .map_err(in_options_part)?;
-        if !job.joint_moments && job.prepared.forces.is_none() {
+        if !job.joint_moments && job.prepared.forces.is_none() && !job.prepared.estimate_forces {
             return Err(bad(
-                "part 'forces' (actuator forces .sto, e.g. Actuation_force.sto) is missing: it is required unless options.joint_moments is true",
+                "part 'forces' (actuator forces .sto, e.g. Actuation_force.sto) is missing: it is required unless options.joint_moments is true or options.actuator_forces is {\"from\": \"static_optimization\"}",
                 Some("forces"),
             ));
         }

@@ -68,13 +68,23 @@ pub struct FilterJson {
     pub cutoff_hz: Option<f64>,
 }
 
-/// Actuator forces by actuator name (N; N·m for torque and coordinate actuators).
+/// Actuator forces by actuator name (N; N·m for torque and coordinate actuators), or how to
+/// compute them: `{"from": "static_optimization"}`.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ActuatorForcesJson {
-    pub time_s: Vec<f64>,
+    pub from: Option<ForcesFromJson>,
+    pub time_s: Option<Vec<f64>>,
     #[serde(rename = "forces_N")]
-    pub forces_n: BTreeMap<String, Vec<f64>>,
+    pub forces_n: Option<BTreeMap<String, Vec<f64>>>,
+}
+
+/// Where the actuator forces come from when they are not sent.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ForcesFromJson {
+    /// OpenSim 4.6's Static Optimization at the analysed frames.
+    StaticOptimization,
 }
 
 /// Three series.
@@ -263,6 +273,8 @@ pub struct Prepared {
     pub model_name: String,
     pub inputs: TrialInputs,
     pub forces: Option<Storage>,
+    /// The forces are to be computed by static optimization (`forces` is then None).
+    pub estimate_forces: bool,
     /// Where the request's options are, for locating the analysis' errors: `""` (the JSON
     /// body) or `"options#"` (the multipart `options` part).
     pub options_at: &'static str,
@@ -554,26 +566,56 @@ pub fn trial_inputs(
     .map_err(|e| lib(e, options_at))
 }
 
-fn forces_storage(f: &ActuatorForcesJson, limits: &Limits) -> Result<Storage, ApiError> {
+/// The actuator forces of a request: `Ok(None)` when they are to be computed (`from`).
+pub fn forces_storage(
+    f: &ActuatorForcesJson,
+    limits: &Limits,
+) -> Result<Option<Storage>, ApiError> {
+    let (time_s, forces_n) = match (f.from, &f.time_s, &f.forces_n) {
+        (Some(ForcesFromJson::StaticOptimization), None, None) => return Ok(None),
+        (Some(_), _, _) => {
+            return Err(ApiError::invalid(
+                "bad-forces",
+                "actuator_forces gives both \"from\" and force series: send the forces, or ask for them to be computed, not both",
+                "/actuator_forces",
+            ))
+        }
+        (None, Some(t), Some(f)) => (t, f),
+        (None, None, _) => {
+            return Err(ApiError::invalid(
+                "missing-input",
+                "actuator_forces needs time_s and forces_N (or {\"from\": \"static_optimization\"} to compute them)",
+                "/actuator_forces/time_s",
+            ))
+        }
+        (None, Some(_), None) => {
+            return Err(ApiError::invalid(
+                "missing-input",
+                "actuator_forces needs forces_N beside time_s",
+                "/actuator_forces/forces_N",
+            ))
+        }
+    };
     limit(
         "actuator force frames",
-        f.time_s.len(),
+        time_s.len(),
         limits.max_frames,
         "/actuator_forces/time_s",
     )?;
     limit(
         "actuator series",
-        f.forces_n.len(),
+        forces_n.len(),
         limits.max_coordinates,
         "/actuator_forces/forces_N",
     )?;
     // The time column's errors point at /actuator_forces/time_s, a column's at forces_N/<name>.
     Storage::from_columns(
         "/actuator_forces/forces_N",
-        f.forces_n.keys().cloned().collect(),
-        f.time_s.clone(),
-        f.forces_n.values().cloned().collect(),
+        forces_n.keys().cloned().collect(),
+        time_s.clone(),
+        forces_n.values().cloned().collect(),
     )
+    .map(Some)
     .map_err(|e| {
         let time = e.column.as_deref() == Some("time");
         let mut err = lib(e.into(), "");
@@ -798,13 +840,15 @@ fn prepare(
 ) -> Result<(Prepared, IaaArgs), ApiError> {
     let (model_id, model) = resolve_model(model, registry, limits)?;
     let (q, rates) = kinematics_storages(kin, &model, limits)?;
-    let forces = forces
-        .as_ref()
-        .map(|f| forces_storage(f, limits))
-        .transpose()?;
+    let estimate_forces = forces.as_ref().is_some_and(|f| f.from.is_some());
+    let forces = match forces {
+        Some(f) => forces_storage(f, limits)?,
+        None => None,
+    };
     let external = external_loads(loads, &model, limits)?;
     let mut args = IaaArgs {
         angles: Some(kin.angle_unit.unit()),
+        estimate_forces,
         ..IaaArgs::default()
     };
     apply_contact(contact, &mut args, "")?;
@@ -816,6 +860,7 @@ fn prepare(
             model_name,
             inputs,
             forces,
+            estimate_forces,
             options_at: "",
         },
         args,
@@ -1056,10 +1101,10 @@ impl IaaRequest {
             limits,
         )?;
         let job = iaa_job(prepared, self.interval, self.joint_moments, "")?;
-        if !job.joint_moments && job.prepared.forces.is_none() {
+        if !job.joint_moments && job.prepared.forces.is_none() && !job.prepared.estimate_forces {
             return Err(ApiError::invalid(
                 "missing-input",
-                "actuator_forces are required unless joint_moments is true",
+                "actuator_forces are required unless joint_moments is true (send them, or {\"from\": \"static_optimization\"} to compute them)",
                 "/actuator_forces",
             ));
         }

@@ -13,6 +13,7 @@ use serde_json::{json, Value};
 
 use crate::commands::analyze::analyze;
 use crate::commands::iaa::{problem_for_rows, report, run_problem_parallel, select_rows};
+use crate::commands::static_optimization::estimated_forces;
 use crate::service::app::AppState;
 use crate::service::error::{parse_json, ApiError, Location};
 use crate::service::models::{describe, summary};
@@ -161,10 +162,21 @@ pub fn run_iaa(job: IaaJob) -> Result<Value, ApiError> {
     };
     let rows = select_rows(&p.inputs.kinematics, job.from, job.to, &job.times)
         .map_err(|e| lib(e.into()))?;
-    let problem =
-        problem_for_rows(&p.inputs, rows, p.forces.as_ref(), job.joint_moments).map_err(lib)?;
+    let estimated = if p.estimate_forces && !job.joint_moments {
+        Some(estimated_forces(&p.inputs, &rows).map_err(lib)?)
+    } else {
+        None
+    };
+    let forces = p.forces.as_ref().or(estimated.as_ref().map(|e| &e.storage));
+    let mut problem = problem_for_rows(&p.inputs, rows, forces, job.joint_moments).map_err(lib)?;
     let run = run_problem_parallel(&problem, 1).map_err(lib)?;
-    Ok(with_computed_by(report(&problem, &run), p))
+    let mut doc = report(&problem, &run);
+    if let (Some(e), Value::Object(d)) = (estimated, &mut doc) {
+        problem.warnings.extend(e.warnings);
+        d.insert("forces".into(), e.report);
+        d.insert("warnings".into(), json!(problem.warnings));
+    }
+    Ok(with_computed_by(doc, p))
 }
 
 /// An analysis route: a JSON body (`from_json`) or `multipart/form-data` files (`from_parts`),

@@ -48,6 +48,9 @@ pub struct SoFrame {
     pub tau_required: Vec<f64>,
     /// Σ R·F − τ_required per coordinate at the solution (N·m or N).
     pub eom_residual: Vec<f64>,
+    /// Σ R·F over the muscles alone, per coordinate (N·m or N): the rest of τ_required is
+    /// carried by the reserves and residuals.
+    pub muscle_generalized_force: Vec<f64>,
     /// Per muscle (the muscles of `actuators`, in order): path length (m), lengthening speed
     /// (m/s) and the force-capacity quantities.
     pub muscles: Vec<MuscleCapacity>,
@@ -245,6 +248,14 @@ impl<'m> StaticOptimizer<'m> {
         let x = solution.x.clone();
         let force: Vec<f64> = x.iter().zip(&max_force).map(|(x, f)| x * f).collect();
         let eom = &a * DVector::from_column_slice(&x) - &tau;
+        let mut muscle_generalized_force = vec![0.0; n];
+        for (j, &i) in self.actuators.iter().enumerate() {
+            if m.forces[i].force.is_muscle() {
+                for (g, r) in muscle_generalized_force.iter_mut().zip(a.column(j).iter()) {
+                    *g += r * x[j];
+                }
+            }
+        }
         let objective = x.iter().map(|v| v * v).sum();
         let objective_muscles = self
             .actuators
@@ -261,6 +272,7 @@ impl<'m> StaticOptimizer<'m> {
             objective_muscles,
             tau_required: tau.as_slice().to_vec(),
             eom_residual: eom.as_slice().to_vec(),
+            muscle_generalized_force,
             muscles,
             solution,
         })

@@ -55,7 +55,42 @@ pub struct QpSolution {
 }
 
 /// Solves min Σx² s.t. `a`·x = `b`, `lo` ≤ x ≤ `hi`. `a` is m × n.
+///
+/// A row of `a` that is all zeros (a coordinate no actuator acts on, such as a free pelvis
+/// without residual actuators) constrains nothing when its b is zero to rounding (1e-9 of the
+/// largest |b|, or of 1) and is left out; otherwise the program has no solution, which the
+/// result says.
 pub fn solve(a: &DMatrix<f64>, b: &[f64], lo: &[f64], hi: &[f64]) -> QpSolution {
+    let scale = b.iter().map(|v| v.abs()).fold(1.0, f64::max);
+    let empty: Vec<usize> = (0..a.nrows())
+        .filter(|&r| a.row(r).iter().all(|&v| v == 0.0))
+        .collect();
+    if empty.is_empty() {
+        return solve_rows(a, b, lo, hi);
+    }
+    let kept: Vec<usize> = (0..a.nrows()).filter(|r| !empty.contains(r)).collect();
+    let a_kept = a.select_rows(kept.iter());
+    let b_kept: Vec<f64> = kept.iter().map(|&r| b[r]).collect();
+    let mut s = solve_rows(&a_kept, &b_kept, lo, hi);
+    let unmet: Vec<usize> = empty
+        .iter()
+        .copied()
+        .filter(|&r| b[r].abs() > 1e-9 * scale)
+        .collect();
+    s.primal_residual = s
+        .primal_residual
+        .max(empty.iter().map(|&r| b[r].abs()).fold(0.0, f64::max));
+    if !unmet.is_empty() {
+        s.optimal = false;
+        s.note = Some(format!(
+            "no actuator acts on equation(s) {unmet:?}, whose right-hand side is not zero (largest {:.3e}): the equations of motion cannot be met",
+            unmet.iter().map(|&r| b[r].abs()).fold(0.0, f64::max)
+        ));
+    }
+    s
+}
+
+fn solve_rows(a: &DMatrix<f64>, b: &[f64], lo: &[f64], hi: &[f64]) -> QpSolution {
     let n = a.ncols();
     let (x0, status, iterations) = interior_point(a, b, lo, hi);
     let mut bound: Vec<Bound> = (0..n)
@@ -98,9 +133,20 @@ pub fn solve(a: &DMatrix<f64>, b: &[f64], lo: &[f64], hi: &[f64]) -> QpSolution 
         bound = next;
     }
     if finish.is_none() && note.is_none() {
-        note = Some(format!(
-            "the active set did not settle in {MAX_ACTIVE_SET_STEPS} steps"
-        ));
+        // The Newton steps can cycle among active sets (many variables at bounds, as when the
+        // muscles saturate); the primal active-set method cannot, from a feasible point.
+        match primal_active_set(a, b, lo, hi, &x0) {
+            Some((x, v, b_set, more)) => {
+                steps += more;
+                bound = b_set;
+                finish = Some((x, v));
+            }
+            None => {
+                note = Some(format!(
+                    "the active set did not settle ({MAX_ACTIVE_SET_STEPS} Newton steps, then the primal active-set method)"
+                ));
+            }
+        }
     }
     let (x, optimal, min_multiplier) = match finish {
         Some((x, v)) => {
@@ -155,6 +201,81 @@ pub fn solve(a: &DMatrix<f64>, b: &[f64], lo: &[f64], hi: &[f64]) -> QpSolution 
         bound_violation,
         min_bound_multiplier: min_multiplier,
     }
+}
+
+/// The primal active-set method from the (nearly) feasible point `x0`: on the working set of
+/// bounds, step towards the equality-constrained optimum until a bound blocks (adding it), or
+/// reach it and release the bound with the most negative multiplier; stop when none is
+/// negative. Returns (x, v = Aᵀy, the active set, steps), or None when it does not finish in
+/// its step limit or the working set leaves the equations without a solution.
+#[allow(clippy::type_complexity)]
+fn primal_active_set(
+    a: &DMatrix<f64>,
+    b: &[f64],
+    lo: &[f64],
+    hi: &[f64],
+    x0: &[f64],
+) -> Option<(Vec<f64>, Vec<f64>, Vec<Bound>, usize)> {
+    let n = a.ncols();
+    let mut x: Vec<f64> = (0..n).map(|i| x0[i].clamp(lo[i], hi[i])).collect();
+    let mut bound: Vec<Bound> = (0..n)
+        .map(|i| {
+            let near = |v: f64, bnd: f64| (v - bnd).abs() <= AT_BOUND * bnd.abs().max(1.0);
+            if lo[i].is_finite() && near(x[i], lo[i]) {
+                Bound::Lower
+            } else if hi[i].is_finite() && near(x[i], hi[i]) {
+                Bound::Upper
+            } else {
+                Bound::Free
+            }
+        })
+        .collect();
+    for step in 1..=(4 * n + 50) {
+        let (target, v) = solve_on_active_set(a, b, lo, hi, &bound)?;
+        // The first bound the segment x → target crosses, if any.
+        let mut alpha = 1.0;
+        let mut blocking = None;
+        for i in (0..n).filter(|&i| bound[i] == Bound::Free) {
+            let d = target[i] - x[i];
+            let (limit, side) = if d < 0.0 {
+                (lo[i], Bound::Lower)
+            } else {
+                (hi[i], Bound::Upper)
+            };
+            if d != 0.0 && limit.is_finite() && (target[i] < lo[i] || target[i] > hi[i]) {
+                let t = ((limit - x[i]) / d).clamp(0.0, 1.0);
+                if t < alpha {
+                    alpha = t;
+                    blocking = Some((i, side, limit));
+                }
+            }
+        }
+        match blocking {
+            Some((j, side, limit)) => {
+                for i in 0..n {
+                    x[i] += alpha * (target[i] - x[i]);
+                }
+                x[j] = limit;
+                bound[j] = side;
+            }
+            None => {
+                x = target;
+                let scale = v.iter().map(|t| t.abs()).fold(1.0, f64::max);
+                let worst = (0..n)
+                    .filter_map(|i| match bound[i] {
+                        Bound::Lower => Some((i, 2.0 * (lo[i] - v[i]))),
+                        Bound::Upper => Some((i, 2.0 * (v[i] - hi[i]))),
+                        Bound::Free => None,
+                    })
+                    .min_by(|p, q| p.1.total_cmp(&q.1));
+                match worst {
+                    Some((i, mu)) if mu < -1e-12 * scale => bound[i] = Bound::Free,
+                    _ => return Some((x, v, bound, step)),
+                }
+            }
+        }
+    }
+    None
 }
 
 /// On a fixed active set: the bound variables at their bounds, the free ones the least-norm
@@ -263,6 +384,22 @@ fn interior_point(a: &DMatrix<f64>, b: &[f64], lo: &[f64], hi: &[f64]) -> (Vec<f
 mod tests {
     use super::*;
 
+    /// A zero row with a zero right-hand side constrains nothing; with a non-zero one the
+    /// program has no solution.
+    #[test]
+    fn rows_no_variable_acts_on() {
+        let a = DMatrix::from_row_slice(2, 2, &[0.0, 0.0, 1.0, 1.0]);
+        let s = solve(&a, &[1e-13, 1.0], &[0.0, 0.0], &[1.0, 1.0]);
+        assert!(s.optimal, "{:?}", s.note);
+        assert!((s.x[0] - 0.5).abs() < 1e-15);
+        let s = solve(&a, &[0.3, 1.0], &[0.0, 0.0], &[1.0, 1.0]);
+        assert!(!s.optimal);
+        assert!(s
+            .note
+            .unwrap()
+            .contains("no actuator acts on equation(s) [0]"));
+    }
+
     /// Two variables, x1 + x2 = 1: the least-norm point (½, ½); with x1 ≤ 0.2 it is (0.2, 0.8).
     #[test]
     fn least_norm_with_and_without_an_active_bound() {
@@ -289,10 +426,12 @@ mod tests {
                 .wrapping_add(1442695040888963407);
             ((seed >> 11) as f64) / ((1u64 << 53) as f64)
         };
-        for _ in 0..200 {
+        for case in 0..400 {
             let (m, n) = (2, 6);
             let a = DMatrix::from_fn(m, n, |_, _| rnd() * 2.0 - 1.0);
-            let b: Vec<f64> = (0..m).map(|_| rnd() * 2.0 - 1.0).collect();
+            // The second half asks for more than most variables can give: many end at 1.
+            let reach = if case < 200 { 1.0 } else { 3.0 };
+            let b: Vec<f64> = (0..m).map(|_| reach * (rnd() * 2.0 - 1.0)).collect();
             let lo = vec![0.01; n];
             let hi = vec![1.0; n];
             let s = solve(&a, &b, &lo, &hi);
