@@ -207,6 +207,36 @@ fn service_latency_and_throughput() {
         &req,
         30,
     );
+    // What most labs have: inverse kinematics (q only, degrees) and the ground reaction; the
+    // speeds and accelerations derived from q, the muscle forces by static optimization, the
+    // left swing found from the ground reaction.
+    let ik = gaitdecomp::io::storage::Storage::read(&t.join("subject01_walk1_ik.mot")).unwrap();
+    let model = gaitdecomp::model::parse_osim(
+        &std::fs::read_to_string(shared.join("opensim/models/gait2354_subject01.osim")).unwrap(),
+    )
+    .unwrap();
+    let mut coordinates = serde_json::Map::new();
+    for (i, l) in ik.labels.iter().enumerate() {
+        if model.coordinate_index(l).is_some() {
+            coordinates.insert(l.clone(), json!(ik.column_at(i)));
+        }
+    }
+    let mut ik_req = json!({
+        "model": {"id": "gait2354_subject01"},
+        "kinematics": {"time_s": ik.time, "angle_unit": "deg", "coordinates": coordinates},
+        "actuator_forces": {"from": "static_optimization"},
+        "external_loads": req["external_loads"].clone(),
+        "side": "l",
+        "interval": {"start_event": "toe-off", "end_event": "peak-knee-flexion"},
+    });
+    bench(
+        "gait2354 left swing from IK + GRF only (q filtered and differentiated, forces by static optimization), registered model",
+        &url,
+        &ik_req,
+        30,
+    );
+    ik_req["time_series"] = json!(true);
+    bench("the same with time_series", &url, &ik_req, 30);
 }
 
 fn floats(v: &serde_json::Value) -> Vec<f64> {
