@@ -174,7 +174,18 @@ fn estimated_forces_over_http_equal_the_cli() {
             .contains("static_optimization"),
         "{p}"
     );
-    println!(
-        "estimated forces: JSON and multipart answers equal the CLI's; mixed requests refused"
+    // without the residual and reserve actuators: a 422 naming what cannot be met
+    let mut bare = req.clone();
+    bare["model"]
+        .as_object_mut()
+        .unwrap()
+        .remove("actuators_xml");
+    let (code, _, p) = post_json(&positions, &bare);
+    assert_eq!(code, 422, "{p}");
+    assert_eq!(
+        p["type"], "urn:gaitdecomp:problem:static-optimization-infeasible",
+        "{p}"
     );
+    assert!(p["detail"].as_str().unwrap().contains("pelvis_tilt"), "{p}");
+    println!("estimated forces: JSON and multipart answers equal the CLI's; mixed and infeasible requests refused");
 }

@@ -199,3 +199,43 @@ fn gait2354_left_swing_decomposition_with_estimated_forces_equals_it_with_them_f
     assert_eq!(estimated["reconstruction_check"]["valid"], true);
     println!("gait2354 left swing: {n} numbers equal with estimated and with given forces");
 }
+
+/// Forces that cannot close the equations of motion are refused, not used: gait2354 without
+/// its residual and reserve actuators (nothing acts on the pelvis or the toes).
+#[test]
+fn infeasible_static_optimization_is_refused_with_the_coordinates_named() {
+    let Some(shared) = common::shared_dir() else {
+        return;
+    };
+    let t = shared.join("opensim/trials/gait2354_walk1");
+    let iaa = IaaArgs {
+        model: shared.join("opensim/models/gait2354_subject01.osim"),
+        kinematics: t.join("subject01_walk1_Kinematics_q.sto"),
+        speeds: Some(t.join("subject01_walk1_Kinematics_u.sto")),
+        accelerations: Some(t.join("subject01_walk1_Kinematics_dudt.sto")),
+        external_loads: t.join("subject01_walk1_grf.xml"),
+        estimate_forces: true,
+        ..IaaArgs::default()
+    };
+    let args = analyze_args(
+        iaa,
+        Interval::Explicit {
+            from: Some(0.9),
+            to: Some(1.0),
+        },
+        Side::Left,
+    );
+    let Err(e) = run(&args) else {
+        panic!("static optimization without residual actuators was accepted");
+    };
+    let text = e.to_string();
+    assert!(
+        text.contains("cannot meet the equations of motion"),
+        "{text}"
+    );
+    assert!(
+        text.contains("pelvis_tilt") && text.contains("mtp_angle_r"),
+        "{text}"
+    );
+    assert!(text.contains("--actuators"), "{text}");
+}

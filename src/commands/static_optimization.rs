@@ -144,6 +144,37 @@ pub fn estimated_forces(inputs: &TrialInputs, rows: &[usize]) -> Result<Estimate
     let (actuators, frames) = solve_rows(inputs, rows)?;
     let m = &inputs.model;
     let kin = &inputs.kinematics;
+    // Forces that do not close the equations of motion would make every contribution wrong.
+    if let Some(bad) = frames.iter().find(|f| {
+        let scale = f
+            .frame
+            .tau_required
+            .iter()
+            .map(|v| v.abs())
+            .fold(1.0, f64::max);
+        let eom = f
+            .frame
+            .eom_residual
+            .iter()
+            .map(|v| v.abs())
+            .fold(0.0, f64::max);
+        !(eom <= 1e-6 * scale)
+    }) {
+        let t = kin.time[bad.row];
+        let why = bad.frame.solution.note.clone().unwrap_or_else(|| {
+            format!(
+                "the solver ended {}",
+                bad.frame.solution.interior_point_status
+            )
+        });
+        return Err(InputError::new(
+            "static-optimization-infeasible",
+            format!("static optimization cannot meet the equations of motion at t = {t} s: {why}"),
+        )
+        .at(format!("kinematics row {} (t = {t} s)", bad.row))
+        .with_hint("add the trial's reserve and residual actuators (--actuators, e.g. the CMC actuator file), or give the forces")
+        .into());
+    }
     let names: Vec<String> = actuators
         .iter()
         .map(|&i| m.forces[i].name.clone())

@@ -244,7 +244,18 @@ impl<'m> StaticOptimizer<'m> {
             .iter()
             .map(|&i| (m.forces[i].control_range[0], m.forces[i].control_range[1]))
             .unzip();
-        let solution = qp::solve(&a, tau.as_slice(), &lo, &hi);
+        let mut solution = qp::solve(&a, tau.as_slice(), &lo, &hi);
+        if !solution.unmet_equations.is_empty() {
+            let names: Vec<String> = solution
+                .unmet_equations
+                .iter()
+                .map(|&k| format!("{} ({:.3e})", m.coordinates[k].name, tau[k]))
+                .collect();
+            solution.note = Some(format!(
+                "no actuator acts on {}, whose required generalized forces (N·m or N) are not zero: the equations of motion cannot be met there",
+                names.join(", ")
+            ));
+        }
         let x = solution.x.clone();
         let force: Vec<f64> = x.iter().zip(&max_force).map(|(x, f)| x * f).collect();
         let eom = &a * DVector::from_column_slice(&x) - &tau;

@@ -52,6 +52,8 @@ pub struct QpSolution {
     pub bound_violation: f64,
     /// The smallest bound multiplier (≥ 0 at the optimum; 0 when no variable is at a bound).
     pub min_bound_multiplier: f64,
+    /// Equations no variable acts on whose right-hand side is not zero (they cannot be met).
+    pub unmet_equations: Vec<usize>,
 }
 
 /// Solves min Σx² s.t. `a`·x = `b`, `lo` ≤ x ≤ `hi`. `a` is m × n.
@@ -80,6 +82,7 @@ pub fn solve(a: &DMatrix<f64>, b: &[f64], lo: &[f64], hi: &[f64]) -> QpSolution 
     s.primal_residual = s
         .primal_residual
         .max(empty.iter().map(|&r| b[r].abs()).fold(0.0, f64::max));
+    s.unmet_equations.clone_from(&unmet);
     if !unmet.is_empty() {
         s.optimal = false;
         s.note = Some(format!(
@@ -200,6 +203,7 @@ fn solve_rows(a: &DMatrix<f64>, b: &[f64], lo: &[f64], hi: &[f64]) -> QpSolution
         primal_residual,
         bound_violation,
         min_bound_multiplier: min_multiplier,
+        unmet_equations: Vec::new(),
     }
 }
 
