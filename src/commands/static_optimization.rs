@@ -158,7 +158,7 @@ pub fn estimated_forces(inputs: &TrialInputs, rows: &[usize]) -> Result<Estimate
             .iter()
             .map(|v| v.abs())
             .fold(0.0, f64::max);
-        !(eom <= 1e-6 * scale)
+        eom.is_nan() || eom > 1e-6 * scale
     }) {
         let t = kin.time[bad.row];
         let why = bad.frame.solution.note.clone().unwrap_or_else(|| {
