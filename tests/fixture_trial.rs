@@ -27,9 +27,9 @@ fn committed_fixture_is_what_the_generator_writes() {
     );
     for (name, text) in trial_files(&trial) {
         let committed = std::fs::read_to_string(dir().join(&name)).unwrap_or_else(|_| {
-            panic!("{name} missing: run `cargo run --release -- make-fixture`")
+            panic!("{name} missing: run `cargo run --release -- make-fixture --out fixtures/trials/default_swing --force`")
         });
-        assert!(committed == text, "{name} differs from the generator's output: regenerate with `cargo run --release -- make-fixture`");
+        assert!(committed == text, "{name} differs from the generator's output: regenerate with `cargo run --release -- make-fixture --out fixtures/trials/default_swing --force`");
     }
 }
 
