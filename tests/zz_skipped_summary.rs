@@ -32,7 +32,7 @@ fn comparisons_against_opensim_that_did_not_run() {
     use std::io::Write;
     let mut err = std::io::stderr().lock();
     if records.is_empty() {
-        let _ = writeln!(err, "every comparison against OpenSim ran (none skipped)");
+        let _ = writeln!(err, "no comparison against OpenSim was skipped in this run");
         return;
     }
     let _ = writeln!(
