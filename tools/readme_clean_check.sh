@@ -32,7 +32,7 @@ bash -euo pipefail "$work/first_block.sh" > "$work/first_block.log" 2>&1 || {
   echo "FAIL: the README's first block failed"
   exit 1
 }
-grep -E "comparisons against OpenSim|every comparison" "$work/first_block.log" || true
+grep -E "against OpenSim (did not run|was skipped)" "$work/first_block.log" || true
 
 # The service command: the README starts it in the background on 127.0.0.1:8080; here on a
 # free port and stopped by its own pid afterwards.
