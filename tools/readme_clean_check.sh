@@ -13,7 +13,9 @@ root="$(cd "$(dirname "$0")/.." && pwd)"
 # and a build cache shared through CARGO_TARGET_DIR must not hand one copy another's binaries.
 work="${TMPDIR:-/tmp}/gaitdecomp-readme-clean-check"
 rm -rf "$work"
-trap 'rm -rf "$work"' EXIT
+pid=""
+# the service started below is stopped whatever happens
+trap '[ -n "$pid" ] && kill "$pid" 2>/dev/null; rm -rf "$work"' EXIT
 mkdir -p "$work/repo"
 # -m: the files get the time of extraction, so cargo rebuilds this copy's crate
 git -C "$root" archive HEAD | tar -x -m -C "$work/repo"
@@ -46,6 +48,7 @@ status=$(curl -s -o "$work/answer.json" -w '%{http_code}' "http://127.0.0.1:$por
   -H 'content-type: application/json' --data @fixtures/requests/standing_positions.json)
 kill "$pid"
 wait "$pid" || true
+pid=""
 python3 -m json.tool "$work/answer.json" > /dev/null
 echo "== the service answered $status to the README's request"
 [ "$status" = 200 ] || { echo "FAIL: the service's answer: $(head -c 400 "$work/answer.json")"; exit 1; }
