@@ -395,7 +395,7 @@ components:
       properties:
         model: {$ref: '#/components/schemas/ModelRef'}
         kinematics: {$ref: '#/components/schemas/Kinematics'}
-        actuator_forces: {$ref: '#/components/schemas/ActuatorForces', description: Required unless joint_moments.}
+        actuator_forces: {$ref: '#/components/schemas/ActuatorForces', description: 'Required unless joint_moments (send the series, or {"from": "static_optimization"} to compute them).'}
         external_loads: {$ref: '#/components/schemas/ExternalLoads'}
         contact: {$ref: '#/components/schemas/Contact'}
         interval: {$ref: '#/components/schemas/IaaInterval'}
