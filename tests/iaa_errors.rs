@@ -225,6 +225,22 @@ fn analyze_runs_on_an_explicit_interval() {
 }
 
 #[test]
+fn analyze_stride_that_leaves_only_the_ends_is_refused() {
+    let c = Case::new("analyze-stride");
+    c.analyze_refuses(
+        &["--from", "0", "--to", "0.2", "--stride", "1000"],
+        &[
+            "--stride",
+            "a stride of 1000 rows",
+            "3 kinematics rows",
+            "at most 1",
+        ],
+    );
+    let (code, _, stderr) = c.analyze(&["--from", "0", "--to", "0.2", "--stride", "1"]);
+    assert_eq!(code, 0, "{stderr}");
+}
+
+#[test]
 fn analyze_interval_outside_the_data() {
     let c = Case::new("analyze-interval");
     c.analyze_refuses(

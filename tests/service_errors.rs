@@ -279,6 +279,7 @@ fn cases() -> Vec<Case> {
         c("no toe-off while standing", IP, with(|v| v["interval"] = json!({"start_event": "toe-off", "end_event": "heel-strike"})), 422, "event-not-found", None),
         c("stride zero", IP, with(|v| v["stride"] = json!(0)), 422, "bad-option", Some("/stride")),
         c("stride negative", IP, with(|v| v["stride"] = json!(-2)), 422, "invalid-field", Some("/stride")),
+        c("stride leaving only the two ends", IP, with(|v| v["stride"] = json!(100_000)), 422, "bad-stride", Some("/stride")).says(&["a stride of 100000 rows"]),
         c("bad side", IP, with(|v| v["side"] = json!("left")), 422, "invalid-field", Some("/side")),
         c("bad integration", IP, with(|v| v["integration"] = json!("simpson")), 422, "invalid-field", Some("/integration")),
         c("custom group names a non-contributor", IP, with(|v| v["groups"] = json!({"custom": {"mine": ["nobody"]}})), 422, "invalid-groups", None),

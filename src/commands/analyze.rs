@@ -113,12 +113,26 @@ fn foot_of(inputs: &TrialInputs, side: Side) -> Option<usize> {
 fn choose_rows(inputs: &TrialInputs, args: &AnalyzeArgs) -> Result<Chosen, Error> {
     let kin = &inputs.kinematics;
     let stride = args.stride.max(1);
-    let strided = |start: usize, end: usize| -> Vec<usize> {
+    // A stride that leaves only the interval's two ends would integrate over nothing between
+    // them: refused rather than answered with a reconstruction that cannot hold.
+    let strided = |start: usize, end: usize| -> Result<Vec<usize>, Error> {
         let mut r: Vec<usize> = (start..=end).step_by(stride).collect();
         if *r.last().unwrap() != end {
             r.push(end);
         }
-        r
+        let span = end - start + 1;
+        if stride > 1 && r.len() < 3 && span >= 3 {
+            return Err(InputError::new(
+                "bad-stride",
+                format!(
+                    "a stride of {stride} rows leaves only the first and the last of the interval's {span} kinematics rows: the induced positions are integrated over the frames in between"
+                ),
+            )
+            .at("--stride")
+            .with_hint(format!("use a stride of at most {} (or 1: every row)", (span - 1) / 2))
+            .into());
+        }
+        Ok(r)
     };
     match &args.interval {
         Interval::Events { end } => {
@@ -160,7 +174,7 @@ fn choose_rows(inputs: &TrialInputs, args: &AnalyzeArgs) -> Result<Chosen, Error
             let knee = knee_col.as_ref().map(|(q, f)| (q.as_slice(), f));
             let swing = find_swing(&events, &kin.time, knee, *end, side.letter())?;
             Ok(Chosen {
-                rows: strided(swing.start_row, swing.end_row),
+                rows: strided(swing.start_row, swing.end_row)?,
                 warnings: swing.notes.clone(),
                 swing: Some(swing),
                 side: Some(side),
@@ -197,7 +211,7 @@ fn choose_rows(inputs: &TrialInputs, args: &AnalyzeArgs) -> Result<Chosen, Error
                 .at("--from/--to")
                 .into());
             }
-            let rows = strided(all[0], all[all.len() - 1]);
+            let rows = strided(all[0], all[all.len() - 1])?;
             let (side, inferred) = infer_side(inputs, args, rows[0]);
             let fmt = |x: &Option<f64>, what: &str| {
                 x.map_or(format!("{what} of the kinematics"), |x| {
