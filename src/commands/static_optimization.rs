@@ -146,19 +146,8 @@ pub fn estimated_forces(inputs: &TrialInputs, rows: &[usize]) -> Result<Estimate
     let kin = &inputs.kinematics;
     // Forces that do not close the equations of motion would make every contribution wrong.
     if let Some(bad) = frames.iter().find(|f| {
-        let scale = f
-            .frame
-            .tau_required
-            .iter()
-            .map(|v| v.abs())
-            .fold(1.0, f64::max);
-        let eom = f
-            .frame
-            .eom_residual
-            .iter()
-            .map(|v| v.abs())
-            .fold(0.0, f64::max);
-        eom.is_nan() || eom > 1e-6 * scale
+        let eom = f.frame.eom_residual_relative();
+        eom.is_nan() || eom > 1e-6
     }) {
         let t = kin.time[bad.row];
         let why = bad.frame.solution.note.clone().unwrap_or_else(|| {
@@ -213,20 +202,7 @@ pub fn estimated_forces(inputs: &TrialInputs, rows: &[usize]) -> Result<Estimate
     let optimal = frames.iter().filter(|f| f.frame.solution.optimal).count();
     let eom = frames
         .iter()
-        .map(|f| {
-            let scale = f
-                .frame
-                .tau_required
-                .iter()
-                .map(|v| v.abs())
-                .fold(1.0, f64::max);
-            f.frame
-                .eom_residual
-                .iter()
-                .map(|v| v.abs())
-                .fold(0.0, f64::max)
-                / scale
-        })
+        .map(|f| f.frame.eom_residual_relative())
         .fold(0.0, f64::max);
     let mut warnings = Vec::new();
     if optimal < frames.len() {
@@ -366,9 +342,8 @@ pub fn report(run: &StaticOptimizationRun) -> Value {
         .map(|sf| {
             let f = &sf.frame;
             let s = &f.solution;
-            let scale = f.tau_required.iter().map(|v| v.abs()).fold(1.0, f64::max);
-            let eom = f.eom_residual.iter().map(|v| v.abs()).fold(0.0, f64::max);
-            worst_eom = worst_eom.max(eom / scale);
+            let (eom, relative) = (f.eom_residual_max_abs(), f.eom_residual_relative());
+            worst_eom = worst_eom.max(relative);
             let at = |b: Bound| -> Vec<&str> {
                 names
                     .iter()
@@ -398,7 +373,7 @@ pub fn report(run: &StaticOptimizationRun) -> Value {
                     "active_set_steps": s.active_set_steps,
                     "primal_residual": s.primal_residual,
                     "eom_residual_max_abs": eom,
-                    "eom_residual_relative": eom / scale,
+                    "eom_residual_relative": relative,
                     "bound_violation": s.bound_violation,
                     "min_bound_multiplier": finite_or_null(s.min_bound_multiplier),
                 },

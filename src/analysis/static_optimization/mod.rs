@@ -57,6 +57,29 @@ pub struct SoFrame {
     pub solution: QpSolution,
 }
 
+impl SoFrame {
+    /// max |Σ R·F − τ_required| over the coordinates (N·m or N); NaN if any entry is NaN.
+    pub fn eom_residual_max_abs(&self) -> f64 {
+        self.eom_residual.iter().fold(0.0, |worst, v| {
+            if v.is_nan() || worst.is_nan() {
+                f64::NAN
+            } else {
+                worst.max(v.abs())
+            }
+        })
+    }
+
+    /// [`SoFrame::eom_residual_max_abs`] relative to max(1, max |τ_required|).
+    pub fn eom_residual_relative(&self) -> f64 {
+        let scale = self
+            .tau_required
+            .iter()
+            .map(|v| v.abs())
+            .fold(1.0, f64::max);
+        self.eom_residual_max_abs() / scale
+    }
+}
+
 /// A muscle's path and force capacity at a frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MuscleCapacity {
@@ -74,6 +97,8 @@ pub struct StaticOptimizer<'m> {
     data: Data,
     scratch: PathScratch,
     columns: DMatrix<f64>,
+    /// One non-muscle actuator's column.
+    single: DMatrix<f64>,
     external: Vec<f64>,
 }
 
@@ -144,6 +169,7 @@ impl<'m> StaticOptimizer<'m> {
         Ok(StaticOptimizer {
             model,
             columns: DMatrix::zeros(n, actuators.len()),
+            single: DMatrix::zeros(n, 1),
             actuators,
             passive,
             data: Data::new(model),
@@ -188,24 +214,23 @@ impl<'m> StaticOptimizer<'m> {
             tau[k] -= p.force(q[k], u[k]);
         }
 
-        actuator_columns(
-            m,
-            d,
-            q,
-            &self.actuators,
-            &mut self.scratch,
-            &mut self.columns,
-        );
+        // Each actuator's generalized force per unit force; a muscle's path is evaluated once,
+        // for its column, its length and its speed together.
         let na = self.actuators.len();
         let mut max_force = vec![0.0; na];
         let mut muscles = Vec::new();
         for (j, &a) in self.actuators.iter().enumerate() {
             let f = &m.forces[a];
+            let column = &mut self.columns.as_mut_slice()[j * n..(j + 1) * n];
+            if !f.force.is_muscle() {
+                actuator_columns(m, d, q, &[a], &mut self.scratch, &mut self.single);
+                column.copy_from_slice(self.single.as_slice());
+            }
             max_force[j] = match &f.force {
                 Force::Muscle {
                     path, parameters, ..
                 } => {
-                    let g = path_geometry(m, d, path, q, Some(u), &mut self.scratch, None);
+                    let g = path_geometry(m, d, path, q, Some(u), &mut self.scratch, Some(column));
                     let curves = parameters.thelen.as_ref().expect("checked in new");
                     let capacity = thelen_max_active_force(
                         parameters,
