@@ -11,24 +11,6 @@ use reqwest::blocking::multipart::{Form, Part};
 use serde_json::{json, Value};
 use support::*;
 
-/// Runs the CLI binary and parses its stdout.
-fn cli(args: &[&str]) -> Value {
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_gaitdecomp"))
-        .args(args)
-        .output()
-        .expect("run the CLI");
-    assert!(
-        out.status.success(),
-        "CLI failed: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("CLI JSON")
-}
-
-fn p(x: &std::path::Path) -> &str {
-    x.to_str().unwrap()
-}
-
 /// `gaitdecomp analyze` on the files, with extra flags, values at t1 only (the service's
 /// default, `time_series` not asked).
 fn cli_analyze(files: &TrialFiles, extra: &[&str]) -> Value {

@@ -12,23 +12,6 @@ use reqwest::blocking::multipart::{Form, Part};
 use serde_json::{json, Value};
 use support::*;
 
-fn cli(args: &[&str]) -> Value {
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_gaitdecomp"))
-        .args(args)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).unwrap()
-}
-
-fn s(p: &std::path::Path) -> &str {
-    p.to_str().unwrap()
-}
-
 #[test]
 fn estimated_forces_over_http_equal_the_cli() {
     let Some(shared) = common::shared_dir() else {
@@ -44,17 +27,17 @@ fn estimated_forces_over_http_equal_the_cli() {
     let grf = t.join("subject01_walk1_grf.xml");
     let common_args = [
         "--model",
-        s(&model),
+        p(&model),
         "--actuators",
-        s(&act),
+        p(&act),
         "--kinematics",
-        s(&q),
+        p(&q),
         "--speeds",
-        s(&u),
+        p(&u),
         "--accelerations",
-        s(&ud),
+        p(&ud),
         "--external-loads",
-        s(&grf),
+        p(&grf),
         "--forces",
         "static-optimization",
     ];
@@ -166,7 +149,9 @@ fn estimated_forces_over_http_equal_the_cli() {
     let mut unknown = req.clone();
     unknown["actuator_forces"] = json!({"from": "cmc"});
     let (code, _, p) = post_json(&positions, &unknown);
-    assert!(code == 400 || code == 422, "{code} {p}");
+    assert_eq!(code, 422, "{p}");
+    assert_eq!(p["type"], "urn:gaitdecomp:problem:invalid-field", "{p}");
+    assert_eq!(p["pointer"], "/actuator_forces/from", "{p}");
     assert!(
         p["detail"]
             .as_str()

@@ -13,6 +13,26 @@ use gaitdecomp::service::models::DEFAULT_MODEL_OSIM;
 use gaitdecomp::service::{Config, Server};
 use serde_json::{json, Map, Value};
 
+/// Runs the CLI binary (the library's file-reading path, which the service's answers are
+/// compared with) and parses its stdout; fails the test on a non-zero exit.
+pub fn cli(args: &[&str]) -> Value {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_gaitdecomp"))
+        .args(args)
+        .output()
+        .expect("run the CLI");
+    assert!(
+        out.status.success(),
+        "CLI failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("CLI JSON")
+}
+
+/// A path as a CLI argument.
+pub fn p(x: &Path) -> &str {
+    x.to_str().unwrap()
+}
+
 /// A server on 127.0.0.1:0 with test hooks on.
 pub fn start(f: impl FnOnce(&mut Config)) -> Server {
     let mut c = Config {
