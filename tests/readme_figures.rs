@@ -214,6 +214,95 @@ fn readme_fixture_figures_are_what_its_command_computes() {
 }
 
 #[test]
+fn readme_fixture_against_the_paper_is_what_its_command_computes() {
+    let text = readme();
+    let args = readme_command(&text, "# 1. A first run");
+    let doc = run_readme_command(&args);
+    let g = &doc["grouped_at_t1"]["knee_angle_r"];
+    // the table is in the paper's sign: knee flexion positive, the model's values negated
+    let table = paragraph(&text, "| initial knee velocity |");
+    check_paragraph(
+        table,
+        &[
+            Figure {
+                label: "initial knee velocity |",
+                value: -num(g, "velocity_term_initial_speed"),
+            },
+            Figure {
+                label: "all actuators |",
+                value: -(num(g, "all_muscles") + num(g, "reserves_plus_residuals")),
+            },
+            Figure {
+                label: "vasti (swing) |",
+                value: -num(g, "swing_vasti"),
+            },
+            Figure {
+                label: "iliopsoas (swing) |",
+                value: -num(g, "swing_iliopsoas"),
+            },
+            Figure {
+                label: "gluteus medius/minimus (stance) |",
+                value: -num(g, "stance_gluteus_medius_minimus"),
+            },
+        ],
+    );
+    // the rows' "same" is what the signs say (the paper's value is the third column)
+    for row in table.lines().filter(|l| l.contains("° |")) {
+        let cells: Vec<&str> = row.split('|').map(str::trim).collect();
+        let ours: f64 = cells[2]
+            .trim_end_matches('°')
+            .replace('−', "-")
+            .parse()
+            .unwrap();
+        let paper: f64 = cells[3].replace('−', "-").parse().unwrap();
+        let same = if ours.signum() == paper.signum() {
+            "same"
+        } else {
+            "opposite"
+        };
+        assert_eq!(cells[4], same, "README's sign column in {row:?}");
+    }
+    // the next paragraphs' figures: the model-sign values and the largest reserve
+    let words = paragraph(&text, "Every sign agrees");
+    check_paragraph(
+        words,
+        &[
+            Figure {
+                label: "rectus femoris,",
+                value: num(g, "swing_rectus_femoris"),
+            },
+            Figure {
+                label: "dorsiflexors,",
+                value: num(g, "swing_dorsiflexors"),
+            },
+            Figure {
+                label: "and",
+                value: num(g, "reserves_plus_residuals"),
+            },
+        ],
+    );
+    let trial = gaitdecomp::fixture::generate(
+        gaitdecomp::fixture::DEFAULT_MODEL,
+        &gaitdecomp::fixture::SwingSettings::default(),
+    )
+    .unwrap();
+    // "at toe-off the swing iliacus and gastrocnemius are at full activation"
+    for muscle in ["iliacus_r", "gastroc_r"] {
+        let j = trial.actuators.iter().position(|a| a == muscle).unwrap();
+        assert!(
+            trial.activations[0][j] >= 1.0 - 1e-12,
+            "{muscle} at toe-off: {}",
+            trial.activations[0][j]
+        );
+    }
+    let most = format!("at most {:.1} N·m", trial.largest_reserve);
+    assert!(
+        words.replace('\n', " ").contains(&most),
+        "README should say the reserves carry {most}"
+    );
+}
+
+#[test]
 fn readme_gait2354_figures_are_what_its_command_computes() {
     if common::shared_dir().is_none() {
         return;
