@@ -204,7 +204,8 @@ pub fn estimated_forces(inputs: &TrialInputs, rows: &[usize]) -> Result<Estimate
         .iter()
         .map(|f| f.frame.eom_residual_relative())
         .fold(0.0, f64::max);
-    let mut warnings = Vec::new();
+    let limits = limits(m, &actuators, &frames, &kin.time);
+    let mut warnings = limits.warnings();
     if optimal < frames.len() {
         warnings.push(format!(
             "static optimization: {} of {} frames were not solved to a verified optimum (forces.frames_not_optimal)",
@@ -238,6 +239,7 @@ pub fn estimated_forces(inputs: &TrialInputs, rows: &[usize]) -> Result<Estimate
             "mean": share.iter().sum::<f64>() / share.len().max(1) as f64,
             "per_frame": share,
         },
+        "limits": limits.report(),
         "actuators": names,
         "time_s": time,
         "activation": frames.iter().map(|f| f.frame.activation.clone()).collect::<Vec<_>>(),
@@ -266,6 +268,15 @@ pub fn run(args: &StaticOptimizationArgs) -> Result<(Value, Vec<String>), Error>
             run.frames.len()
         ));
     }
+    warnings.extend(
+        limits(
+            &run.inputs.model,
+            &run.actuators,
+            &run.frames,
+            &run.inputs.kinematics.time,
+        )
+        .warnings(),
+    );
     if let Some(dir) = &args.sto {
         write_sto(&run, dir, &trial_name(&args.kinematics))?;
     }
@@ -412,6 +423,7 @@ pub fn report(run: &StaticOptimizationRun) -> Value {
             "frames": run.frames.len(),
             "optimal_frames": optimal,
             "eom_residual_max_relative": worst_eom,
+            "limits": limits(m, &run.actuators, &run.frames, &k.time).report(),
         },
     })
 }
@@ -468,4 +480,101 @@ fn write_sto(run: &StaticOptimizationRun, dir: &std::path::Path, trial: &str) ->
         })?;
     }
     Ok(())
+}
+
+/// Where the optimum was held by a limit rather than chosen: actuators other than muscles at
+/// a finite bound of their control range (a reserve at its bound: the joint moments it could
+/// not carry went to the muscles, or cannot be met), muscles at full activation (their force
+/// capacity, not the cost, set their force), and muscles that can produce no force at all
+/// (force capacity zero: fiber at its minimum length, or shortening at its maximum speed).
+/// Each as `name (frames, t = first–last s)`, in ForceSet order; also in the answer's
+/// `forces.limits`.
+pub struct Limits {
+    pub actuators_at_bounds: Vec<String>,
+    pub muscles_at_full_activation: Vec<String>,
+    pub muscles_without_capacity: Vec<String>,
+}
+
+pub fn limits(model: &Model, actuators: &[usize], frames: &[SolvedFrame], time: &[f64]) -> Limits {
+    let describe = |j: usize, hit: &dyn Fn(&SolvedFrame) -> bool| -> Option<String> {
+        let at: Vec<f64> = frames
+            .iter()
+            .filter(|f| hit(f))
+            .map(|f| time[f.row])
+            .collect();
+        let (first, last) = (seconds(*at.first()?), seconds(*at.last()?));
+        let name = &model.forces[actuators[j]].name;
+        Some(if at.len() == 1 {
+            format!("{name} (1 frame, t = {first} s)")
+        } else {
+            format!("{name} ({} frames, t = {first}–{last} s)", at.len())
+        })
+    };
+    let mut out = Limits {
+        actuators_at_bounds: vec![],
+        muscles_at_full_activation: vec![],
+        muscles_without_capacity: vec![],
+    };
+    for (j, &i) in actuators.iter().enumerate() {
+        let f = &model.forces[i];
+        if f.force.is_muscle() {
+            out.muscles_at_full_activation
+                .extend(describe(j, &|s| s.frame.solution.bound[j] == Bound::Upper));
+            out.muscles_without_capacity
+                .extend(describe(j, &|s| s.frame.max_force[j] == 0.0));
+        } else if f.control_range.iter().all(|b| b.is_finite()) {
+            out.actuators_at_bounds
+                .extend(describe(j, &|s| s.frame.solution.bound[j] != Bound::Free));
+        }
+    }
+    out
+}
+
+impl Limits {
+    pub fn warnings(&self) -> Vec<String> {
+        let mut w = Vec::new();
+        if !self.actuators_at_bounds.is_empty() {
+            w.push(format!(
+                "static optimization: actuators at a bound of their control range (min_control/max_control), so the optimum was limited there: {} (forces.limits)",
+                cut_list(&self.actuators_at_bounds)
+            ));
+        }
+        if !self.muscles_without_capacity.is_empty() {
+            w.push(format!(
+                "static optimization: muscles that cannot produce force at some frames (force capacity 0: fiber at its minimum length, or shortening at its maximum contraction velocity), left at their minimum activation there: {} (forces.limits)",
+                cut_list(&self.muscles_without_capacity)
+            ));
+        }
+        w
+    }
+
+    pub fn report(&self) -> Value {
+        json!({
+            "actuators_at_bounds": self.actuators_at_bounds,
+            "muscles_at_full_activation": self.muscles_at_full_activation,
+            "muscles_without_capacity": self.muscles_without_capacity,
+        })
+    }
+}
+
+/// A time for a message: to the microsecond, without trailing zeros (0.013, not
+/// 0.013000000000000001).
+fn seconds(t: f64) -> String {
+    let s = format!("{t:.6}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s.is_empty() || s == "-" {
+        "0".into()
+    } else {
+        s.into()
+    }
+}
+
+/// The first few items of a list, and how many more.
+fn cut_list(items: &[String]) -> String {
+    let shown = items.iter().take(5).cloned().collect::<Vec<_>>().join("; ");
+    if items.len() > 5 {
+        format!("{shown}; and {} more", items.len() - 5)
+    } else {
+        shown
+    }
 }
