@@ -293,14 +293,19 @@ def gd_run(cmd, out_path):
 
 
 def main():
+    global MODEL
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--gaitdecomp", default=str(REPO / "target/release/gaitdecomp"))
+    ap.add_argument("--model", default=str(MODEL),
+                    help="the model (default gait2354_subject01.osim; e.g. gait2354_subject01_locked.osim "
+                         "for locked coordinates)")
     ap.add_argument("--from", dest="t_from", type=float, default=0.83, help="first time (s), default 0.83")
     ap.add_argument("--to", dest="t_to", type=float, default=1.19, help="last time (s), default 1.19")
     ap.add_argument("--repeats", type=int, default=3, help="OpenSim repetitions (pairs of runs); median")
     ap.add_argument("--gd-repetitions", type=int, default=20, help="gaitdecomp repetitions (pairs); median")
     ap.add_argument("--json-out", help="also write the JSON report here")
     args = ap.parse_args()
+    MODEL = Path(args.model).resolve()
     gd = str(Path(args.gaitdecomp).resolve())
     if not Path(gd).is_file():
         raise SystemExit(f"{gd}: no such binary (cargo build --release, or --gaitdecomp PATH)")

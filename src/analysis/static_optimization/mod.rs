@@ -12,12 +12,19 @@
 //! x_i·Fmax_i exactly: no passive fiber force, no tendon compliance, no muscle states. The
 //! program is solved to its optimum ([`qp`]); each frame says whether that was verified.
 //!
-//! Models with locked or coupled coordinates are refused for now: OpenSim's targets are then
-//! the accelerations of the unconstrained coordinates with the constraint forces in u̇(x),
-//! which this first version does not form.
+//! With locked coordinates or CoordinateCouplerConstraints OpenSim's equations are the
+//! accelerations of the *unconstrained* coordinates (not locked, not a coupler's dependent):
+//! forward dynamics under the model's constraints with the actuators at x must give the target
+//! u̇ there ([`reduced`]). That holds exactly when the generalized forces meet the equations
+//! of motion up to a constraint force, R·F − τ_required ∈ range(Gᵀ), τ_required taken at the
+//! u̇ the constraints imply (locked: 0; dependent: from its coupler); i.e. Zᵀ(R·F − τ) = 0 for
+//! a basis Z of the constraints' null space, one row per unconstrained coordinate c:
+//! z_c = e_c + Σ_d s·f′_d·e_d over the dependents coupled to c. Same feasible set, same optimum
+//! as OpenSim's; the rows of the constrained coordinates are carried by the constraint forces.
 
 pub mod max_force;
 pub mod qp;
+pub mod reduced;
 
 use nalgebra::{DMatrix, DVector};
 
@@ -46,7 +53,9 @@ pub struct SoFrame {
     pub objective_muscles: f64,
     /// M·u̇ − G − C − F_ext − F_passive per coordinate (N·m or N).
     pub tau_required: Vec<f64>,
-    /// Σ R·F − τ_required per coordinate at the solution (N·m or N).
+    /// Σ R·F − τ_required per coordinate at the solution (N·m or N); with locks or couplers,
+    /// per unconstrained coordinate along its null-space direction z_c, and 0 on the
+    /// constrained coordinates (their rows are met by the constraint forces).
     pub eom_residual: Vec<f64>,
     /// Σ R·F over the muscles alone, per coordinate (N·m or N): the rest of τ_required is
     /// carried by the reserves and residuals.
@@ -100,6 +109,9 @@ pub struct StaticOptimizer<'m> {
     /// One non-muscle actuator's column.
     single: DMatrix<f64>,
     external: Vec<f64>,
+    /// The equations' rows when the model has locks or couplers.
+    reduction: Option<reduced::Reduction>,
+    udot_full: Vec<f64>,
 }
 
 impl<'m> StaticOptimizer<'m> {
@@ -140,27 +152,25 @@ impl<'m> StaticOptimizer<'m> {
             )
             .with_hint("give the muscle forces instead (--forces), or use a model with Thelen2003Muscles"));
         }
-        let constrained: Vec<&str> = model
+        let prescribed: Vec<&str> = model
             .coordinates
             .iter()
-            .filter(|c| c.locked || c.prescribed)
+            .filter(|c| c.prescribed)
             .map(|c| c.name.as_str())
-            .chain(
-                model
-                    .enforced_couplers()
-                    .map(|c| model.coordinates[c.dependent].name.as_str()),
-            )
             .collect();
-        if !constrained.is_empty() {
+        if !prescribed.is_empty() {
             return Err(InputError::new(
                 "unsupported-constraints",
                 format!(
-                    "static optimization does not handle locked, prescribed or coupled coordinates yet: {}",
-                    constrained.join(", ")
+                    "static optimization does not handle prescribed coordinates yet: {}",
+                    prescribed.join(", ")
                 ),
             )
-            .with_hint("give the muscle forces instead (--forces)"));
+            .with_hint(
+                "give the muscle forces instead (--forces), or unprescribe them in the model",
+            ));
         }
+        let reduction = reduced::Reduction::new(model)?;
         let passive = passive_elements(model)
             .into_iter()
             .map(|f| PassiveElement::new(model, f))
@@ -175,6 +185,8 @@ impl<'m> StaticOptimizer<'m> {
             data: Data::new(model),
             scratch: PathScratch::new(),
             external: vec![0.0; n],
+            reduction,
+            udot_full: vec![0.0; n],
         })
     }
 
@@ -204,7 +216,12 @@ impl<'m> StaticOptimizer<'m> {
         dynamics::update_positions(m, d, q);
         dynamics::update_velocities(m, d, u);
         let mut tau = DVector::zeros(n);
-        dynamics::inverse_dynamics(m, d, udot, &mut tau);
+        // the accelerations the constraints imply on the constrained coordinates
+        self.udot_full.copy_from_slice(udot);
+        if let Some(r) = &self.reduction {
+            r.implied_accelerations(m, q, u, &mut self.udot_full);
+        }
+        dynamics::inverse_dynamics(m, d, &self.udot_full, &mut tau);
         external_load_force(d, loads, &mut self.external);
         for (t, e) in tau.iter_mut().zip(&self.external) {
             *t -= e;
@@ -269,7 +286,17 @@ impl<'m> StaticOptimizer<'m> {
             .iter()
             .map(|&i| (m.forces[i].control_range[0], m.forces[i].control_range[1]))
             .unzip();
-        let mut solution = qp::solve(&a, tau.as_slice(), &lo, &hi);
+        let mut solution = match &self.reduction {
+            None => qp::solve(&a, tau.as_slice(), &lo, &hi),
+            Some(r) => {
+                let (ar, br) = r.rows(m, q, &a, tau.as_slice());
+                let mut s = qp::solve(&ar, &br, &lo, &hi);
+                for k in &mut s.unmet_equations {
+                    *k = r.free()[*k];
+                }
+                s
+            }
+        };
         if !solution.unmet_equations.is_empty() {
             let names: Vec<String> = solution
                 .unmet_equations
@@ -283,7 +310,10 @@ impl<'m> StaticOptimizer<'m> {
         }
         let x = solution.x.clone();
         let force: Vec<f64> = x.iter().zip(&max_force).map(|(x, f)| x * f).collect();
-        let eom = &a * DVector::from_column_slice(&x) - &tau;
+        let mut eom = &a * DVector::from_column_slice(&x) - &tau;
+        if let Some(r) = &self.reduction {
+            r.project(m, q, eom.as_mut_slice());
+        }
         let mut muscle_generalized_force = vec![0.0; n];
         for (j, &i) in self.actuators.iter().enumerate() {
             if m.forces[i].force.is_muscle() {
