@@ -22,7 +22,9 @@ info:
     `invalid-query`: no route reads query parameters, options go in the body). Bodies are read as they
     are, in UTF-8: a Content-Encoding other than identity, or a charset other than utf-8 or us-ascii, is
     415 `unsupported-media-type` (and so is a part's Content-Transfer-Encoding other than 7bit, 8bit or
-    binary). Input echoed in a problem (an
+    binary). Answers are gzip-compressed (`Content-Encoding: gzip`, `Vary: accept-encoding`) when the
+    request's `Accept-Encoding` accepts gzip, and sent as they are otherwise. Every answer carries
+    `x-request-id`: the request's own when it is 1-128 characters of `A-Za-z0-9-_.:`, else one of ours. Input echoed in a problem (an
     id, a name, a key) is cut to its first 200 characters, "…" and its length.
 servers:
   - url: http://127.0.0.1:8080

@@ -3,7 +3,7 @@
 
 #[test]
 fn readme_request_is_the_spec_example() {
-    let spec: serde_json::Value = serde_yaml::from_str(
+    let spec: serde_json::Value = serde_norway::from_str(
         &std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/openapi/openapi.yaml"))
             .unwrap(),
     )

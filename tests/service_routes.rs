@@ -241,6 +241,15 @@ fn models_health_metrics_openapi_request_id() {
     );
     assert_eq!(p["request_id"], "abc-1");
     assert_eq!(p["instance"], "/v1/models/x");
+    // a malformed id (a space, a newline: unsafe in a log line) is replaced by ours
+    let r = client()
+        .get(format!("{u}/v1/models/x"))
+        .header("x-request-id", "two words")
+        .send()
+        .unwrap();
+    let ours = r.headers()["x-request-id"].to_str().unwrap().to_string();
+    assert_ne!(ours, "two words");
+    assert_eq!(answer(r).2["request_id"], ours.as_str());
     let m = client()
         .get(format!("{u}/metrics"))
         .send()
@@ -1034,4 +1043,76 @@ fn multipart_uploads_of_several_megabytes_are_read() {
         ],
     );
     assert_eq!(numbers(&doc), numbers(&cli));
+}
+
+/// Answers are gzip-compressed when the client accepts gzip (and only then), problems too; the
+/// compressed answer is the same document.
+#[test]
+fn answers_are_compressed_when_the_client_accepts_gzip() {
+    use std::io::Read;
+    let server = start(|_| {});
+    let u = server.url();
+    let body = standing_request(30, Some(10.0));
+    let post = |encoding: Option<&str>| {
+        let mut r = client()
+            .post(format!("{u}/v1/induced-positions"))
+            .header("content-type", "application/json")
+            .body(serde_json::to_vec(&body).unwrap());
+        if let Some(e) = encoding {
+            r = r.header("accept-encoding", e);
+        }
+        r.send().unwrap()
+    };
+    let plain = post(None);
+    assert_eq!(plain.status(), 200);
+    assert!(plain.headers().get("content-encoding").is_none());
+    let plain: Value = plain.json().unwrap();
+    let zipped = post(Some("gzip"));
+    assert_eq!(zipped.status(), 200);
+    assert_eq!(zipped.headers()["content-encoding"], "gzip");
+    assert!(zipped.headers()["vary"]
+        .to_str()
+        .unwrap()
+        .to_ascii_lowercase()
+        .contains("accept-encoding"));
+    let bytes = zipped.bytes().unwrap();
+    let mut text = Vec::new();
+    flate2::read::GzDecoder::new(&bytes[..])
+        .read_to_end(&mut text)
+        .unwrap();
+    assert!(
+        bytes.len() * 2 < text.len(),
+        "{} -> {}",
+        text.len(),
+        bytes.len()
+    );
+    let unzipped: Value = serde_json::from_slice(&text).unwrap();
+    assert_eq!(unzipped, plain);
+    // an encoding the service does not offer: the identity
+    let br = post(Some("br"));
+    assert!(br.headers().get("content-encoding").is_none());
+    assert_eq!(br.json::<Value>().unwrap(), plain);
+    // a problem, compressed: still the problem
+    let r = client()
+        .get(format!("{u}/v1/models/no-such-model"))
+        .header("accept-encoding", "gzip")
+        .send()
+        .unwrap();
+    assert_eq!(r.status(), 404);
+    let enc = r
+        .headers()
+        .get("content-encoding")
+        .map(|v| v.to_str().unwrap().to_string());
+    let bytes = r.bytes().unwrap();
+    let text = if enc.as_deref() == Some("gzip") {
+        let mut t = Vec::new();
+        flate2::read::GzDecoder::new(&bytes[..])
+            .read_to_end(&mut t)
+            .unwrap();
+        t
+    } else {
+        bytes.to_vec()
+    };
+    let p: Value = serde_json::from_slice(&text).unwrap();
+    assert_eq!(p["status"], 404);
 }

@@ -98,7 +98,7 @@ pub fn default_model() -> Model {
 
 /// The OpenAPI document.
 pub fn spec() -> Value {
-    serde_yaml::from_str(include_str!("../openapi/openapi.yaml")).unwrap()
+    serde_norway::from_str(include_str!("../openapi/openapi.yaml")).unwrap()
 }
 
 /// A spec example's value.

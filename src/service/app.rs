@@ -1,6 +1,10 @@
 //! The application: shared state, the router (built from one route table, so the table, the
-//! router and the OpenAPI document can be compared), the middleware (request id, auth,
-//! metrics, access log, problem `instance`), and starting/stopping the server.
+//! router and the OpenAPI document can be compared), the middleware, and starting/stopping the
+//! server. Middleware, outermost first: gzip compression of answers the client accepts gzip for
+//! (tower-http), a client's `x-request-id` kept when it is well formed, else one of ours
+//! (tower-http `request-id`, set and echoed), the access log (tower-http `trace`), metrics and
+//! the problem's `instance`/`request_id` (ours), the one-header rules, then auth on the routes
+//! that need it.
 
 use std::net::SocketAddr;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
@@ -16,7 +20,11 @@ use axum::routing::{get, post, MethodRouter};
 use axum::Router;
 use serde_json::Value;
 use subtle::ConstantTimeEq;
-use tracing::Instrument;
+use tower_http::compression::{CompressionLayer, CompressionLevel};
+use tower_http::request_id::{
+    MakeRequestId, PropagateRequestIdLayer, RequestId, SetRequestIdLayer,
+};
+use tower_http::trace::TraceLayer;
 
 use crate::service::config::Config;
 use crate::service::error::{excerpted, ApiError};
@@ -76,8 +84,8 @@ impl AppState {
                 Some(keys)
             }
         };
-        let openapi: Value =
-            serde_yaml::from_str(OPENAPI_YAML).map_err(|e| format!("openapi/openapi.yaml: {e}"))?;
+        let openapi: Value = serde_norway::from_str(OPENAPI_YAML)
+            .map_err(|e| format!("openapi/openapi.yaml: {e}"))?;
         let pool = Pool::new(config.workers, config.queue);
         Ok(AppState {
             config,
@@ -111,6 +119,18 @@ impl AppState {
         });
         let n = self.request_counter.fetch_add(1, Ordering::Relaxed);
         format!("{start:016x}-{n:08x}")
+    }
+}
+
+/// Request ids for requests that bring none (or none well formed): ours.
+#[derive(Clone)]
+struct ServiceRequestIds(Arc<AppState>);
+
+impl MakeRequestId for ServiceRequestIds {
+    fn make_request_id<B>(&mut self, _: &axum::http::Request<B>) -> Option<RequestId> {
+        HeaderValue::from_str(&self.0.new_request_id())
+            .ok()
+            .map(RequestId::new)
     }
 }
 
@@ -151,7 +171,62 @@ pub fn router(state: Arc<AppState>) -> Router {
         })
         .layer(middleware::from_fn(single_headers))
         .layer(middleware::from_fn_with_state(state.clone(), observe))
+        .layer(
+            TraceLayer::new_for_http()
+                .make_span_with(request_span)
+                .on_request(())
+                .on_response(access_log)
+                .on_failure(()),
+        )
+        .layer(PropagateRequestIdLayer::x_request_id())
+        .layer(SetRequestIdLayer::x_request_id(ServiceRequestIds(
+            state.clone(),
+        )))
+        .layer(middleware::from_fn(drop_malformed_request_id))
+        .layer(
+            CompressionLayer::new()
+                .gzip(true)
+                .quality(CompressionLevel::Fastest),
+        )
         .with_state(state)
+}
+
+/// The span of one request: its id, method and route (the matched template, not the path, so
+/// no identifier of a caller's data reaches the log).
+fn request_span(req: &Request) -> tracing::Span {
+    let id = req
+        .headers()
+        .get("x-request-id")
+        .and_then(|v| v.to_str().ok())
+        .unwrap_or("");
+    let route = req
+        .extensions()
+        .get::<MatchedPath>()
+        .map_or("unmatched", |m| m.as_str());
+    tracing::info_span!("request", request_id = %id, method = %req.method(), route = %route)
+}
+
+/// One access-log line per answer: status and latency, in the request's span (no bodies).
+fn access_log(resp: &Response, latency: std::time::Duration, _: &tracing::Span) {
+    tracing::info!(
+        status = resp.status().as_u16(),
+        latency_ms = latency.as_secs_f64() * 1e3,
+        "request answered"
+    );
+}
+
+/// A client's `x-request-id` is kept only when it is well formed (1–128 of `A-Za-z0-9-_.:`, so
+/// it is safe in a log line and a header); a malformed one is replaced by ours. Given twice it
+/// is left for the one-header rules to refuse.
+async fn drop_malformed_request_id(mut req: Request, next: Next) -> Response {
+    let ids = req.headers().get_all("x-request-id");
+    let mut it = ids.iter();
+    if let (Some(v), None) = (it.next(), it.next()) {
+        if !v.to_str().is_ok_and(valid_request_id) {
+            req.headers_mut().remove("x-request-id");
+        }
+    }
+    next.run(req).await
 }
 
 /// Bearer API keys (RFC 6750), compared in constant time: no bearer credential is 401 with the
@@ -235,16 +310,15 @@ fn valid_request_id(v: &str) -> bool {
             .all(|b| b.is_ascii_alphanumeric() || b"-_.:".contains(&b))
 }
 
-/// Request id, access log (no bodies), metrics, and `instance`/`request_id` in problems.
+/// Metrics, and `instance`/`request_id` in problems (the id set by the request-id layer).
 async fn observe(State(state): State<Arc<AppState>>, req: Request, next: Next) -> Response {
     let start = Instant::now();
     let request_id = req
         .headers()
         .get("x-request-id")
         .and_then(|v| v.to_str().ok())
-        .filter(|v| valid_request_id(v))
-        .map(str::to_string)
-        .unwrap_or_else(|| state.new_request_id());
+        .unwrap_or("")
+        .to_string();
     let route = req
         .extensions()
         .get::<MatchedPath>()
@@ -252,9 +326,7 @@ async fn observe(State(state): State<Arc<AppState>>, req: Request, next: Next) -
         .unwrap_or_else(|| "unmatched".to_string());
     let method = req.method().clone();
     let path = req.uri().path().to_string();
-    let span =
-        tracing::info_span!("request", request_id = %request_id, method = %method, route = %route);
-    let mut resp = next.run(req).instrument(span.clone()).await;
+    let mut resp = next.run(req).await;
     let status = resp.status();
     let is_problem = resp
         .headers()
@@ -281,9 +353,6 @@ async fn observe(State(state): State<Arc<AppState>>, req: Request, next: Next) -
         parts.headers.remove(header::CONTENT_LENGTH);
         resp = Response::from_parts(parts, Body::from(body));
     }
-    if let Ok(v) = HeaderValue::from_str(&request_id) {
-        resp.headers_mut().insert("x-request-id", v);
-    }
     let seconds = start.elapsed().as_secs_f64();
     let method_label = if method == Method::HEAD {
         "HEAD"
@@ -293,13 +362,6 @@ async fn observe(State(state): State<Arc<AppState>>, req: Request, next: Next) -
     state
         .metrics
         .observe(&route, method_label, status.as_u16(), seconds);
-    span.in_scope(|| {
-        tracing::info!(
-            status = status.as_u16(),
-            latency_ms = seconds * 1e3,
-            "request answered"
-        )
-    });
     resp
 }
 
