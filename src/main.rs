@@ -15,7 +15,7 @@ use gaitdecomp::commands::bench::{self, BenchArgs};
 use gaitdecomp::commands::evaluate::{self, EvaluateArgs};
 use gaitdecomp::commands::iaa::{self, IaaArgs};
 use gaitdecomp::commands::static_optimization::{self, StaticOptimizationArgs};
-use gaitdecomp::io::storage::AngleUnit;
+use gaitdecomp::trial::angle_units::AngleUnit;
 
 #[derive(Parser)]
 #[command(

@@ -723,7 +723,7 @@ fn unsupported_or_invalid_function_based_paths_are_refused() {
 #[test]
 fn evaluate_reports_function_based_moment_arms_as_opensim() {
     use gaitdecomp::commands::evaluate::{run, EvaluateArgs};
-    use gaitdecomp::io::storage::AngleUnit;
+    use gaitdecomp::trial::angle_units::AngleUnit;
     let o = oracle();
     let model = o["models"]
         .as_array()

@@ -12,8 +12,9 @@ use gaitdecomp::commands::iaa::{IaaArgs, TrialInputs};
 use gaitdecomp::dynamics::{self, Data};
 use gaitdecomp::geometry::{path_geometry, PathScratch};
 use gaitdecomp::io::external_loads::ExternalLoads;
-use gaitdecomp::io::storage::{AngleUnit, Storage};
+use gaitdecomp::io::storage::Storage;
 use gaitdecomp::model::{parse_osim, Model};
+use gaitdecomp::trial::angle_units::AngleUnit;
 use serde_json::Value;
 
 fn floats(v: &Value) -> Vec<f64> {

@@ -6,8 +6,9 @@ mod common;
 use std::path::{Path, PathBuf};
 
 use gaitdecomp::io::external_loads::ExternalLoads;
-use gaitdecomp::io::storage::{
-    check_rate_unit, resolve_angle_unit, AngleUnit, AngleUnitSource, ParseOptions, Storage,
+use gaitdecomp::io::storage::{ParseOptions, Storage};
+use gaitdecomp::trial::angle_units::{
+    check_rate_unit, resolve_angle_unit, AngleUnit, AngleUnitSource,
 };
 
 /// The 23 coordinates of gait2354/gait2392 (CoordinateSet order).

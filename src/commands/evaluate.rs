@@ -5,9 +5,10 @@ use std::path::{Path, PathBuf};
 use serde_json::{json, Map, Value};
 
 use crate::error::{Error, InputError};
-use crate::io::storage::{AngleUnit, Storage};
+use crate::io::storage::Storage;
 use crate::model::Model;
 use crate::report::primitives::{Evaluator, FrameInput};
+use crate::trial::angle_units::AngleUnit;
 use crate::trial::Kinematics;
 
 /// Inputs of `evaluate`.

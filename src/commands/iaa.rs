@@ -15,8 +15,9 @@ use crate::commands::evaluate::load_model;
 use crate::dynamics::{self, Data};
 use crate::error::{Error, InputError};
 use crate::io::external_loads::ExternalLoads;
-use crate::io::storage::{AngleUnit, Storage};
+use crate::io::storage::Storage;
 use crate::model::{Force, ForceElement, Model};
+use crate::trial::angle_units::AngleUnit;
 use crate::trial::{ActuatorForces, AppliedLoad, Kinematics, LoadLayout, LoadSplines};
 
 /// Inputs of `iaa` as files.

@@ -13,8 +13,9 @@ use crate::commands::iaa::{read_inputs, select_rows, IaaArgs, TrialInputs};
 use crate::dynamics::{self, Data};
 use crate::error::{Error, InputError};
 use crate::io::external_loads::ExternalLoads;
-use crate::io::storage::{AngleUnit, Storage};
+use crate::io::storage::Storage;
 use crate::model::{Force, Model};
+use crate::trial::angle_units::AngleUnit;
 use crate::trial::LoadSplines;
 
 /// The inputs of a static optimization.

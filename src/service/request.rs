@@ -13,10 +13,11 @@ use crate::analysis::{ContactModel, SwitchRule};
 use crate::commands::analyze::{AnalyzeArgs, Interval};
 use crate::commands::iaa::{IaaArgs, TrialInputs};
 use crate::io::external_loads::{ExternalForceSpec, ExternalLoads};
-use crate::io::storage::{AngleUnit, Storage};
+use crate::io::storage::Storage;
 use crate::model::Model;
 use crate::service::error::{ApiError, Location};
 use crate::service::models::{parse_inline, Registry};
+use crate::trial::angle_units::AngleUnit;
 use crate::Error;
 
 /// The model of a request: a registered id, or the `.osim` text inline.

@@ -1,10 +1,9 @@
 //! Kinematics (q, u, u̇ per frame) mapped by column name onto a model's coordinates, in SI units.
 
 use crate::error::InputError;
-use crate::io::storage::{
-    check_rate_unit, resolve_angle_unit, AngleResolution, AngleUnit, Storage,
-};
+use crate::io::storage::Storage;
 use crate::model::{Model, MotionType};
+use crate::trial::angle_units::{check_rate_unit, resolve_angle_unit, AngleResolution, AngleUnit};
 
 /// Time series of generalized coordinates, speeds and accelerations, in CoordinateSet order,
 /// SI units (rad, m; rad/s, m/s; rad/s², m/s²).

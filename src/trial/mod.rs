@@ -1,6 +1,7 @@
 //! The inputs of an analysis, mapped onto a model: kinematics, actuator forces, external loads.
 
 pub mod actuator_forces;
+pub mod angle_units;
 pub mod external_loads;
 pub mod kinematics;
 
