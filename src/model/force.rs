@@ -16,6 +16,82 @@ pub struct MuscleParameters {
     pub max_contraction_velocity: f64,
     /// The Thelen2003Muscle curves, for that class only (other classes have other curves).
     pub thelen: Option<ThelenCurves>,
+    /// The Millard2012EquilibriumMuscle properties, for that class only.
+    pub millard: Option<MillardCurves>,
+    /// The DeGrooteFregly2016Muscle properties, for that class only.
+    pub degroote: Option<DeGrooteCurves>,
+}
+
+/// Millard2012EquilibriumMuscle's properties that its rigid-tendon force capacity depends on,
+/// as written in the file (OpenSim 4.6 defaults in brackets for absent elements). OpenSim
+/// adjusts some of them when it finalizes the muscle (the damped model zeroes the curves'
+/// minimum value and end slopes; the undamped elastic-tendon model raises them); the
+/// capacity applies those rules (`static_optimization::millard`), these are the raw values.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MillardCurves {
+    /// `fiber_damping` [0.1]; below 0.001 the muscle is the undamped (classic Hill) model.
+    pub fiber_damping: f64,
+    /// `ignore_tendon_compliance` [false].
+    pub ignore_tendon_compliance: bool,
+    /// `ignore_activation_dynamics` [false] (the activation clamp then keeps its default 0.01).
+    pub ignore_activation_dynamics: bool,
+    /// `minimum_activation` [0.01].
+    pub minimum_activation: f64,
+    /// `maximum_pennation_angle` [acos 0.1 rad].
+    pub maximum_pennation_angle: f64,
+    /// ActiveForceLengthCurve: `min_norm_active_fiber_length` [0.4441],
+    /// `transition_norm_fiber_length` [0.73], `max_norm_active_fiber_length` [1.8123],
+    /// `shallow_ascending_slope` [0.8616], `minimum_value` [0.1].
+    pub min_norm_active_fiber_length: f64,
+    pub transition_norm_fiber_length: f64,
+    pub max_norm_active_fiber_length: f64,
+    pub shallow_ascending_slope: f64,
+    pub minimum_value: f64,
+    /// ForceVelocityCurve: `concentric_slope_at_vmax` [0], `concentric_slope_near_vmax`
+    /// [0.25], `isometric_slope` [5], `eccentric_slope_at_vmax` [0],
+    /// `eccentric_slope_near_vmax` [0.15], `max_eccentric_velocity_force_multiplier` [1.4],
+    /// `concentric_curviness` [0.6], `eccentric_curviness` [0.9].
+    pub concentric_slope_at_vmax: f64,
+    pub concentric_slope_near_vmax: f64,
+    pub isometric_slope: f64,
+    pub eccentric_slope_at_vmax: f64,
+    pub eccentric_slope_near_vmax: f64,
+    pub max_eccentric_velocity_force_multiplier: f64,
+    pub concentric_curviness: f64,
+    pub eccentric_curviness: f64,
+}
+
+impl Default for MillardCurves {
+    /// OpenSim 4.6's property defaults.
+    fn default() -> Self {
+        MillardCurves {
+            fiber_damping: 0.1,
+            ignore_tendon_compliance: false,
+            ignore_activation_dynamics: false,
+            minimum_activation: 0.01,
+            maximum_pennation_angle: 0.1f64.acos(),
+            min_norm_active_fiber_length: 0.47 - 0.0259,
+            transition_norm_fiber_length: 0.73,
+            max_norm_active_fiber_length: 1.8123,
+            shallow_ascending_slope: 0.8616,
+            minimum_value: 0.1,
+            concentric_slope_at_vmax: 0.0,
+            concentric_slope_near_vmax: 0.25,
+            isometric_slope: 5.0,
+            eccentric_slope_at_vmax: 0.0,
+            eccentric_slope_near_vmax: 0.15,
+            max_eccentric_velocity_force_multiplier: 1.4,
+            concentric_curviness: 0.6,
+            eccentric_curviness: 0.9,
+        }
+    }
+}
+
+/// DeGrooteFregly2016Muscle's properties that its rigid-tendon force capacity depends on
+/// (its curves are closed forms with fixed coefficients): `active_force_width_scale` [1].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DeGrooteCurves {
+    pub active_force_width_scale: f64,
 }
 
 /// Thelen2003Muscle's properties (OpenSim 4.6 defaults in brackets): the Gaussian active

@@ -513,6 +513,33 @@ impl GcvSpline {
         })
     }
 
+    /// `SimTK::SplineFitter::fitForSmoothingParameter(2*half_order - 1, x, y, p)`: the spline
+    /// at the fixed smoothing parameter `p` (GCVSPL mode 1, no search; `p = 0` interpolates).
+    /// OpenSim's muscle curves (`SmoothSegmentedFunction`) invert their Bézier segments from
+    /// such splines' first guesses, so the guesses, and the Newton steps after them, are
+    /// OpenSim's bit for bit.
+    pub fn with_smoothing_parameter(
+        half_order: usize,
+        p: f64,
+        x: Vec<f64>,
+        y: Vec<f64>,
+    ) -> Result<GcvSpline, ModelError> {
+        if !p.is_finite() || p < 0.0 {
+            return Err(invalid(
+                "GCVSpline: the smoothing parameter must be finite and >= 0",
+            ));
+        }
+        let mut fitted = Self::fit_each(half_order, 0.0, &x, &[&y], |cols| {
+            gcvspl::fit_columns(half_order, &x, cols, 1, p)
+        });
+        fitted.pop().expect("one column")
+    }
+
+    /// The spline's value at `t` (its natural polynomial continuation outside the knots).
+    pub fn value_at(&self, t: f64) -> f64 {
+        self.deriv(0, t)
+    }
+
     /// The interpolating splines (error variance 0) of the columns `ys` on the knots `x`,
     /// without the smoothing-parameter search: each at the smallest parameter the search can
     /// reach. With error variance 0 the search minimises the residual, which falls with the

@@ -11,7 +11,7 @@ use roxmltree::{Document, Node};
 
 use crate::model::constraint::CoordinateCoupler;
 use crate::model::error::{ModelError, ModelErrorKind};
-use crate::model::force::{Force, MuscleParameters, ThelenCurves};
+use crate::model::force::{DeGrooteCurves, Force, MillardCurves, MuscleParameters, ThelenCurves};
 use crate::model::function::Function;
 use crate::model::multivariate::PathFunction;
 use crate::model::path::{FunctionBasedPath, GeometryPath, PathPoint, PathPointKind};
@@ -1042,6 +1042,18 @@ impl Loader {
             } else {
                 None
             };
+            let millard = if class == "Millard2012EquilibriumMuscle" {
+                Some(millard_curves(&prop, &num, &boolean)?)
+            } else {
+                None
+            };
+            let degroote = if class == "DeGrooteFregly2016Muscle" {
+                Some(DeGrooteCurves {
+                    active_force_width_scale: num("active_force_width_scale", 1.0)?,
+                })
+            } else {
+                None
+            };
             Force::Muscle {
                 path,
                 optimal_force: num("optimal_force", 1.0)?,
@@ -1052,6 +1064,8 @@ impl Loader {
                     pennation_angle_at_optimal: num("pennation_angle_at_optimal", 0.0)?,
                     max_contraction_velocity: num("max_contraction_velocity", 10.0)?,
                     thelen,
+                    millard,
+                    degroote,
                 },
             }
         } else {
@@ -1137,10 +1151,17 @@ impl Loader {
             }
         }
         // OpenSim's control bounds: Actuator −∞..∞, Muscle 0..1, a Thelen2003Muscle from its
-        // minimum activation.
+        // minimum activation, a Millard2012EquilibriumMuscle from 0.01 (its constructor sets
+        // min_control to the default minimum_activation before the file is read, so a file's
+        // own minimum_activation does not move it).
         let default_range = match &force {
             Force::Muscle { parameters, .. } => {
-                [parameters.thelen.map_or(0.0, |t| t.minimum_activation), 1.0]
+                let lower = match (&parameters.thelen, &parameters.millard) {
+                    (Some(t), _) => t.minimum_activation,
+                    (None, Some(_)) => 0.01,
+                    (None, None) => 0.0,
+                };
+                [lower, 1.0]
             }
             _ => [f64::NEG_INFINITY, f64::INFINITY],
         };
@@ -1857,4 +1878,83 @@ mod tests {
             "/jointset/knee_r/femur_r_offset"
         );
     }
+}
+
+/// A Millard2012EquilibriumMuscle's curve properties: the muscle's own (`prop`, `num` and
+/// `boolean` read the element or its class's `<defaults>` entry) and those of its
+/// `<ActiveForceLengthCurve>` and `<ForceVelocityCurve>` children; absent elements take
+/// OpenSim's defaults, unreadable ones are located errors.
+fn millard_curves<'a, 'i>(
+    prop: &dyn Fn(&str) -> Option<Node<'a, 'i>>,
+    num: &dyn Fn(&str, f64) -> Result<f64, ModelError>,
+    boolean: &dyn Fn(&str, bool) -> Result<bool, ModelError>,
+) -> Result<MillardCurves, ModelError> {
+    let d = MillardCurves::default();
+    let curve_num = |curve: &str, tag: &str, dflt: f64| -> Result<f64, ModelError> {
+        match prop(curve).and_then(|c| xml::child(c, tag)) {
+            Some(n) if !xml::text(n).is_empty() => xml::f64_value(n),
+            _ => Ok(dflt),
+        }
+    };
+    let fal = "ActiveForceLengthCurve";
+    let fv = "ForceVelocityCurve";
+    Ok(MillardCurves {
+        fiber_damping: num("fiber_damping", d.fiber_damping)?,
+        ignore_tendon_compliance: boolean("ignore_tendon_compliance", d.ignore_tendon_compliance)?,
+        ignore_activation_dynamics: boolean(
+            "ignore_activation_dynamics",
+            d.ignore_activation_dynamics,
+        )?,
+        minimum_activation: num("minimum_activation", d.minimum_activation)?,
+        maximum_pennation_angle: num("maximum_pennation_angle", d.maximum_pennation_angle)?,
+        min_norm_active_fiber_length: curve_num(
+            fal,
+            "min_norm_active_fiber_length",
+            d.min_norm_active_fiber_length,
+        )?,
+        transition_norm_fiber_length: curve_num(
+            fal,
+            "transition_norm_fiber_length",
+            d.transition_norm_fiber_length,
+        )?,
+        max_norm_active_fiber_length: curve_num(
+            fal,
+            "max_norm_active_fiber_length",
+            d.max_norm_active_fiber_length,
+        )?,
+        shallow_ascending_slope: curve_num(
+            fal,
+            "shallow_ascending_slope",
+            d.shallow_ascending_slope,
+        )?,
+        minimum_value: curve_num(fal, "minimum_value", d.minimum_value)?,
+        concentric_slope_at_vmax: curve_num(
+            fv,
+            "concentric_slope_at_vmax",
+            d.concentric_slope_at_vmax,
+        )?,
+        concentric_slope_near_vmax: curve_num(
+            fv,
+            "concentric_slope_near_vmax",
+            d.concentric_slope_near_vmax,
+        )?,
+        isometric_slope: curve_num(fv, "isometric_slope", d.isometric_slope)?,
+        eccentric_slope_at_vmax: curve_num(
+            fv,
+            "eccentric_slope_at_vmax",
+            d.eccentric_slope_at_vmax,
+        )?,
+        eccentric_slope_near_vmax: curve_num(
+            fv,
+            "eccentric_slope_near_vmax",
+            d.eccentric_slope_near_vmax,
+        )?,
+        max_eccentric_velocity_force_multiplier: curve_num(
+            fv,
+            "max_eccentric_velocity_force_multiplier",
+            d.max_eccentric_velocity_force_multiplier,
+        )?,
+        concentric_curviness: curve_num(fv, "concentric_curviness", d.concentric_curviness)?,
+        eccentric_curviness: curve_num(fv, "eccentric_curviness", d.eccentric_curviness)?,
+    })
 }

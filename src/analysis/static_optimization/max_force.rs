@@ -225,6 +225,8 @@ mod tests {
                 pennation_angle_at_optimal: 0.4363,
                 max_contraction_velocity: 10.0,
                 thelen: None,
+                millard: None,
+                degroote: None,
             },
             ThelenCurves {
                 kshape_active: 0.5,

@@ -16,7 +16,10 @@
 //! the accelerations of the unconstrained coordinates with the constraint forces in u̇(x),
 //! which this first version does not form.
 
+pub mod bezier;
+pub mod degroote;
 pub mod max_force;
+pub mod millard;
 pub mod qp;
 
 use nalgebra::{DMatrix, DVector};
@@ -29,8 +32,25 @@ use crate::geometry::{path_geometry, PathScratch};
 use crate::model::{Force, Model};
 use crate::trial::AppliedLoad;
 
+pub use degroote::DeGrooteMuscle;
 pub use max_force::{thelen_max_active_force, MaxActiveForce};
+pub use millard::MillardMuscle;
 pub use qp::{Bound, QpSolution};
+
+/// The muscle classes whose force capacity static optimization computes.
+pub const SUPPORTED_MUSCLE_CLASSES: &[&str] = &[
+    "Thelen2003Muscle",
+    "Millard2012EquilibriumMuscle",
+    "DeGrooteFregly2016Muscle",
+];
+
+/// One muscle's capacity model, built once per optimizer.
+#[derive(Debug, Clone, PartialEq)]
+pub enum CapacityModel {
+    Thelen,
+    Millard(Box<MillardMuscle>),
+    DeGroote(DeGrooteMuscle),
+}
 
 /// One frame's result, per actuator in [`StaticOptimizer::actuators`] order.
 #[derive(Debug, Clone, PartialEq)]
@@ -94,6 +114,8 @@ pub struct StaticOptimizer<'m> {
     model: &'m Model,
     actuators: Vec<usize>,
     passive: Vec<PassiveElement>,
+    /// Per actuator: the muscle's capacity model (None for other actuators).
+    capacity: Vec<Option<CapacityModel>>,
     data: Data,
     scratch: PathScratch,
     columns: DMatrix<f64>,
@@ -104,8 +126,9 @@ pub struct StaticOptimizer<'m> {
 
 impl<'m> StaticOptimizer<'m> {
     /// Checks that the model is one this static optimization solves as OpenSim does: every
-    /// muscle a Thelen2003Muscle (the class whose force capacity is implemented), no locked or
-    /// coupled coordinates, at least one actuator.
+    /// muscle of a class whose force capacity is implemented ([`SUPPORTED_MUSCLE_CLASSES`]),
+    /// with properties OpenSim accepts, no locked or coupled coordinates, at least one
+    /// actuator.
     pub fn new(model: &'m Model) -> Result<Self, InputError> {
         let actuators: Vec<usize> = (0..model.forces.len())
             .filter(|&i| model.forces[i].applies_force && model.forces[i].force.is_actuator())
@@ -122,7 +145,9 @@ impl<'m> StaticOptimizer<'m> {
             .filter_map(|&i| {
                 let f = &model.forces[i];
                 match &f.force {
-                    Force::Muscle { parameters, .. } if parameters.thelen.is_none() => {
+                    Force::Muscle { .. }
+                        if !SUPPORTED_MUSCLE_CLASSES.contains(&f.class.as_str()) =>
+                    {
                         Some(format!("{} ({})", f.name, f.class))
                     }
                     _ => None,
@@ -133,12 +158,45 @@ impl<'m> StaticOptimizer<'m> {
             return Err(InputError::new(
                 "unsupported-muscle-class",
                 format!(
-                    "static optimization computes the force capacity of Thelen2003Muscle only; {} muscle(s) of other classes: {}",
+                    "static optimization computes the force capacity of {} only; {} muscle(s) of other classes: {}",
+                    SUPPORTED_MUSCLE_CLASSES.join(", "),
                     unsupported.len(),
                     cut_list(&unsupported)
                 ),
             )
-            .with_hint("give the muscle forces instead (--forces), or use a model with Thelen2003Muscles"));
+            .with_hint("give the muscle forces instead (--forces), or convert the muscles to one of these classes (OpenSim's Thelen2003Muscle, Millard2012EquilibriumMuscle or DeGrooteFregly2016Muscle)"));
+        }
+        // Each muscle's curves, built as OpenSim finalizes the muscle.
+        let mut capacity = Vec::with_capacity(actuators.len());
+        for &i in &actuators {
+            let f = &model.forces[i];
+            let built = match &f.force {
+                Force::Muscle { parameters, .. } => {
+                    let built = if parameters.thelen.is_some() {
+                        Ok(CapacityModel::Thelen)
+                    } else if let Some(c) = &parameters.millard {
+                        MillardMuscle::new(parameters, c, f.control_range[0])
+                            .map(|m| CapacityModel::Millard(Box::new(m)))
+                    } else if let Some(c) = &parameters.degroote {
+                        DeGrooteMuscle::new(parameters, c).map(CapacityModel::DeGroote)
+                    } else {
+                        Err(bezier::CurveError(format!(
+                            "the properties of class {} were not read",
+                            f.class
+                        )))
+                    };
+                    Some(built.map_err(|e| {
+                        InputError::new(
+                            "invalid-muscle",
+                            format!("muscle {} ({}): {}", f.name, f.class, e.0),
+                        )
+                        .at(format!("/forceset/{}", f.name))
+                        .with_hint("OpenSim refuses this muscle too when it finalizes the model; correct the property in the .osim")
+                    })?)
+                }
+                _ => None,
+            };
+            capacity.push(built);
         }
         let constrained: Vec<&str> = model
             .coordinates
@@ -171,6 +229,7 @@ impl<'m> StaticOptimizer<'m> {
             columns: DMatrix::zeros(n, actuators.len()),
             single: DMatrix::zeros(n, 1),
             actuators,
+            capacity,
             passive,
             data: Data::new(model),
             scratch: PathScratch::new(),
@@ -231,23 +290,37 @@ impl<'m> StaticOptimizer<'m> {
                     path, parameters, ..
                 } => {
                     let g = path_geometry(m, d, path, q, Some(u), &mut self.scratch, Some(column));
-                    let curves = parameters.thelen.as_ref().expect("checked in new");
-                    let capacity = thelen_max_active_force(
-                        parameters,
-                        curves,
-                        g.length,
-                        g.lengthening_speed,
-                    )
-                    .map_err(|e| {
-                        InputError::new(
-                            "force-velocity-diverged",
-                            format!(
-                                "at t = {time} s the force-velocity curve of muscle {} cannot be inverted at normalized fiber velocity {:.6} (as OpenSim's Thelen2003Muscle, which throws)",
-                                f.name, e.normalized_fiber_velocity
-                            ),
-                        )
-                        .with_hint("check the speeds (units, filtering) at that time")
-                    })?;
+                    let capacity = match self.capacity[j].as_ref().expect("built in new") {
+                        CapacityModel::Thelen => {
+                            let curves = parameters.thelen.as_ref().expect("checked in new");
+                            thelen_max_active_force(parameters, curves, g.length, g.lengthening_speed)
+                                .map_err(|e| {
+                                    InputError::new(
+                                        "force-velocity-diverged",
+                                        format!(
+                                            "at t = {time} s the force-velocity curve of muscle {} cannot be inverted at normalized fiber velocity {:.6} (as OpenSim's Thelen2003Muscle, which throws)",
+                                            f.name, e.normalized_fiber_velocity
+                                        ),
+                                    )
+                                    .with_hint("check the speeds (units, filtering) at that time")
+                                })?
+                        }
+                        CapacityModel::Millard(mm) => mm
+                            .max_active_force(g.length, g.lengthening_speed)
+                            .map_err(|e| {
+                                InputError::new(
+                                    "muscle-curve-failed",
+                                    format!(
+                                        "at t = {time} s the curves of muscle {} cannot be evaluated (path length {} m, speed {} m/s): {} (OpenSim throws here too)",
+                                        f.name, g.length, g.lengthening_speed, e.0
+                                    ),
+                                )
+                                .with_hint("check the kinematics at that time")
+                            })?,
+                        CapacityModel::DeGroote(dm) => {
+                            dm.max_active_force(g.length, g.lengthening_speed)
+                        }
+                    };
                     muscles.push(MuscleCapacity {
                         mtu_length: g.length,
                         mtu_lengthening_speed: g.lengthening_speed,
