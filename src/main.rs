@@ -278,7 +278,7 @@ enum Command {
     /// Static optimization as OpenSim 4.6's (muscle activations and forces from the motion and
     /// the ground reaction, per frame), as JSON on stdout.
     StaticOptimization {
-        /// OpenSim model (.osim); its muscles must be Thelen2003Muscles
+        /// OpenSim model (.osim); its muscles must be Thelen2003Muscle, Millard2012EquilibriumMuscle or DeGrooteFregly2016Muscle
         #[arg(long)]
         model: PathBuf,
         /// CMC/RRA actuator file (ForceSet .xml) added to the model (reserves, residuals)

@@ -12,17 +12,29 @@
 //!   the capacity from OpenSim's path length and speed (the capacity alone), and from our own
 //!   path geometry at the frame's q, u (the whole chain).
 //!
+//! * gait10dof18musc (../shared, read in place; skipped when absent): `gaitdecomp
+//!   static-optimization` over the CMC window, every frame feasible and verified optimal, the
+//!   equations of motion to 1e-9 of their scale, and the exact KKT conditions of each frame's
+//!   solution checked here on their own (the comparison with OpenSim's StaticOptimization at a
+//!   few frames is `tools/oracle/so_gait10dof.py`, which needs OpenSim).
+//!
 //! Tolerances: capacities 1e-10 relative to max(1 N, F_iso), curves 1e-12 absolute; observed:
 //! identical bit for bit, curves and capacities (the printed line, `cargo test --release --test
 //! static_optimization_capacity -- --nocapture`). Through our own path geometry the capacities
 //! are within 1e-9 of F_iso (observed ~1e-13).
 
-use std::path::PathBuf;
+mod common;
 
-use gaitdecomp::analysis::static_optimization::{DeGrooteMuscle, MillardMuscle};
+use std::path::PathBuf;
+use std::process::Command;
+
+use gaitdecomp::analysis::generalized_forces::actuator_columns;
+use gaitdecomp::analysis::static_optimization::{Bound, DeGrooteMuscle, MillardMuscle};
+use gaitdecomp::commands::static_optimization::{read, solve, StaticOptimizationArgs};
 use gaitdecomp::dynamics::{update_positions, update_velocities, Data};
 use gaitdecomp::geometry::{path_geometry, PathScratch};
 use gaitdecomp::model::{Force, Model};
+use nalgebra::{DMatrix, DVector};
 use serde_json::Value;
 
 fn data(file: &str) -> PathBuf {
@@ -209,4 +221,126 @@ fn laiuhlrich2022_millard_capacities_match_opensim() {
     );
     assert!(worst_given <= 1e-10, "{at_given}");
     assert!(worst_chain <= 1e-9, "{at_chain}");
+}
+
+#[test]
+fn gait10dof18musc_static_optimization_is_feasible_and_optimal() {
+    let Some(shared) = common::shared_dir() else {
+        return;
+    };
+    let t = shared.join("opensim/trials/gait10dof_walk");
+    let args = StaticOptimizationArgs {
+        model: shared.join("opensim/models/gait10dof18musc_subject01.osim"),
+        actuators: Some(t.join("gait10dof_Reserve_Actuators.xml")),
+        kinematics: t.join("walk_subject_Kinematics_q.sto"),
+        speeds: Some(t.join("walk_subject_Kinematics_u.sto")),
+        external_loads: t.join("subject01_walk_grf.xml"),
+        from: Some(0.6),
+        to: Some(1.9),
+        ..StaticOptimizationArgs::default()
+    };
+
+    // The command as a user runs it.
+    let path = |p: &PathBuf| p.to_str().unwrap().to_string();
+    let out = Command::new(env!("CARGO_BIN_EXE_gaitdecomp"))
+        .args(["static-optimization", "--model", &path(&args.model)])
+        .args(["--actuators", &path(args.actuators.as_ref().unwrap())])
+        .args(["--kinematics", &path(&args.kinematics)])
+        .args(["--speeds", &path(args.speeds.as_ref().unwrap())])
+        .args(["--external-loads", &path(&args.external_loads)])
+        .args(["--from", "0.6", "--to", "1.9"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let json: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let frames = json["frames"].as_array().unwrap().len();
+    assert!(frames > 1000, "{frames} frames");
+    assert_eq!(
+        json["checks"]["optimal_frames"].as_u64(),
+        Some(frames as u64)
+    );
+    assert!(f(&json["checks"]["eom_residual_max_relative"]) <= 1e-9);
+    let classes: Vec<&str> = json["actuators"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|a| a["kind"] == "muscle")
+        .map(|a| a["class"].as_str().unwrap())
+        .collect();
+    assert_eq!(classes, ["Millard2012EquilibriumMuscle"; 18]);
+
+    // The same run through the library, and each frame's KKT conditions checked here: with
+    // A = R·diag(Fmax), x solves min Σx² s.t. A·x = τ, lo ≤ x ≤ hi exactly when A·x = τ, x
+    // within its bounds, and some y gives x_j = (Aᵀy)_j on the free variables, (Aᵀy)_j ≤ lo_j
+    // at the lower bounds and ≥ hi_j at the upper ones (multipliers 2·(lo − Aᵀy), 2·(Aᵀy − hi)
+    // not negative).
+    let run = solve(read(&args).unwrap(), args.from, args.to, &[]).unwrap();
+    assert_eq!(run.frames.len(), frames);
+    let model = &run.inputs.model;
+    let n = model.n_coordinates();
+    let mut d = Data::new(model);
+    let mut scratch = PathScratch::new();
+    let mut column = DMatrix::zeros(n, 1);
+    let (mut w_primal, mut w_stationarity, mut min_multiplier) = (0.0f64, 0.0f64, f64::INFINITY);
+    let mut at_bounds = 0usize;
+    for sf in &run.frames {
+        let fr = &sf.frame;
+        assert!(
+            fr.solution.optimal,
+            "row {}: {:?}",
+            sf.row, fr.solution.note
+        );
+        let q = &run.inputs.kinematics.q[sf.row];
+        update_positions(model, &mut d, q);
+        let mut a = DMatrix::zeros(n, run.actuators.len());
+        for (j, &act) in run.actuators.iter().enumerate() {
+            actuator_columns(model, &d, q, &[act], &mut scratch, &mut column);
+            a.set_column(j, &(column.column(0) * fr.max_force[j]));
+        }
+        let x = DVector::from_column_slice(&fr.activation);
+        let tau = DVector::from_column_slice(&fr.tau_required);
+        let scale = tau.amax().max(1.0);
+        w_primal = w_primal.max((&a * &x - &tau).amax() / scale);
+        for (j, &act) in run.actuators.iter().enumerate() {
+            let [lo, hi] = model.forces[act].control_range;
+            assert!(
+                lo <= x[j] && x[j] <= hi,
+                "row {}: {} outside its bounds",
+                sf.row,
+                x[j]
+            );
+        }
+        let free: Vec<usize> = (0..x.len())
+            .filter(|&j| fr.solution.bound[j] == Bound::Free)
+            .collect();
+        at_bounds += x.len() - free.len();
+        let a_free_t = a.select_columns(free.iter()).transpose();
+        let x_free = DVector::from_iterator(free.len(), free.iter().map(|&j| x[j]));
+        let y = a_free_t
+            .clone()
+            .svd(true, true)
+            .solve(&x_free, 1e-14)
+            .unwrap();
+        w_stationarity = w_stationarity.max((&a_free_t * &y - &x_free).amax());
+        let v = a.transpose() * &y;
+        for (j, &act) in run.actuators.iter().enumerate() {
+            let [lo, hi] = model.forces[act].control_range;
+            match fr.solution.bound[j] {
+                Bound::Lower => min_multiplier = min_multiplier.min(2.0 * (lo - v[j])),
+                Bound::Upper => min_multiplier = min_multiplier.min(2.0 * (v[j] - hi)),
+                Bound::Free => {}
+            }
+        }
+    }
+    println!(
+        "gait10dof18musc, {frames} frames: A·x − τ {w_primal:.1e} of scale, stationarity {w_stationarity:.1e}, \
+         smallest bound multiplier {min_multiplier:.1e} over {at_bounds} actuator-frames at a bound"
+    );
+    assert!(w_primal <= 1e-9, "{w_primal:e}");
+    assert!(w_stationarity <= 1e-9, "{w_stationarity:e}");
+    assert!(min_multiplier >= -1e-9, "{min_multiplier:e}");
 }

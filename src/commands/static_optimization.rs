@@ -400,7 +400,7 @@ pub fn report(run: &StaticOptimizationRun) -> Value {
         "settings": {
             "objective": "sum of squared activations and controls over every actuator (activation_exponent 2)",
             "constraints": "sum_i R_i Fmax_i x_i = M u̇ − G − C − F_ext − F_passive on every coordinate",
-            "max_force": "muscles: rigid-tendon active fiber force along the tendon at activation 1 (Thelen2003Muscle, as OpenSim's use_muscle_physiology); other actuators: optimal_force",
+            "max_force": "muscles: OpenSim's calcInextensibleTendonActiveFiberForce(state, 1) (use_muscle_physiology): the rigid-tendon active fiber force at activation 1, along the tendon for Thelen2003Muscle and Millard2012EquilibriumMuscle, the fiber's own for DeGrooteFregly2016Muscle (as OpenSim returns it); other actuators: optimal_force",
             "not_included": ["passive fiber force", "tendon compliance", "muscle states"],
             "solver": "clarabel (interior point), then the exact active-set finish (see convergence)",
             "kinematics": run.inputs.processing,
