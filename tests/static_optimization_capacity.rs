@@ -344,3 +344,141 @@ fn gait10dof18musc_static_optimization_is_feasible_and_optimal() {
     assert!(w_stationarity <= 1e-9, "{w_stationarity:e}");
     assert!(min_multiplier >= -1e-9, "{min_multiplier:e}");
 }
+
+/// What cannot be computed is refused with what, where and how to proceed, never a panic:
+/// another muscle class, a curve property OpenSim would refuse, an unreadable property.
+#[test]
+fn refusals_name_the_muscle_and_the_property() {
+    use gaitdecomp::analysis::static_optimization::StaticOptimizer;
+    use gaitdecomp::model::parse_osim;
+    let text = std::fs::read_to_string(data("so_capacity_models/sliders.osim")).unwrap();
+
+    let other = text
+        .replacen(
+            "<Millard2012EquilibriumMuscle name=\"millard_defaults\">",
+            "<RigidTendonMuscle name=\"millard_defaults\">",
+            1,
+        )
+        .replacen("</Millard2012EquilibriumMuscle>", "</RigidTendonMuscle>", 1);
+    let model = parse_osim(&other).unwrap();
+    let e = StaticOptimizer::new(&model).err().unwrap();
+    assert_eq!(e.kind, "unsupported-muscle-class");
+    assert!(
+        e.message.contains("millard_defaults (RigidTendonMuscle)")
+            && e.message.contains(
+                "Thelen2003Muscle, Millard2012EquilibriumMuscle, DeGrooteFregly2016Muscle"
+            ),
+        "{}",
+        e.message
+    );
+    assert!(e.hint.unwrap().contains("--forces"));
+
+    let bad = text.replacen(
+        "<max_eccentric_velocity_force_multiplier>1.6</max_eccentric_velocity_force_multiplier>",
+        "<max_eccentric_velocity_force_multiplier>0.9</max_eccentric_velocity_force_multiplier>",
+        1,
+    );
+    assert_ne!(bad, text);
+    let model = parse_osim(&bad).unwrap();
+    let e = StaticOptimizer::new(&model).err().unwrap();
+    assert_eq!(e.kind, "invalid-muscle");
+    assert!(
+        e.message.contains("millard_undamped_rigid_custom")
+            && e.message
+                .contains("max_eccentric_velocity_force_multiplier must be > 1"),
+        "{}",
+        e.message
+    );
+    assert_eq!(
+        e.location.as_deref(),
+        Some("/forceset/millard_undamped_rigid_custom")
+    );
+
+    let unreadable = text.replacen(
+        "<isometric_slope>4.0</isometric_slope>",
+        "<isometric_slope>steep</isometric_slope>",
+        1,
+    );
+    assert_ne!(unreadable, text);
+    let e = parse_osim(&unreadable).err().unwrap();
+    let line = text
+        .lines()
+        .position(|l| l.contains("<isometric_slope>4.0"))
+        .unwrap() as u32
+        + 1;
+    assert_eq!(e.line, Some(line), "{e}");
+    assert!(e.to_string().contains("isometric_slope"), "{e}");
+
+    // A DeGroote muscle OpenSim refuses (active_force_width_scale below 1).
+    let narrow = text.replacen(
+        "<active_force_width_scale>1.5</active_force_width_scale>",
+        "<active_force_width_scale>0.5</active_force_width_scale>",
+        1,
+    );
+    assert_ne!(narrow, text);
+    let e = StaticOptimizer::new(&parse_osim(&narrow).unwrap())
+        .err()
+        .unwrap();
+    assert_eq!(e.kind, "invalid-muscle");
+    assert!(
+        e.message.contains("degroote_pennated_wide"),
+        "{}",
+        e.message
+    );
+}
+
+/// Through the optimizer: on the slider model each coordinate has one muscle, so the solution
+/// is x = τ / (R·Fmax) with R = −1 (the muscle pulls its block towards the ground origin), and
+/// Fmax is the capacity of the muscle's class.
+#[test]
+fn slider_model_static_optimization_uses_each_class() {
+    use gaitdecomp::analysis::static_optimization::StaticOptimizer;
+    let model = Model::from_osim_file(&data("so_capacity_models/sliders.osim")).unwrap();
+    let n = model.n_coordinates();
+    let mut so = StaticOptimizer::new(&model).unwrap();
+    let muscles: Vec<usize> = so.actuators().to_vec();
+    assert_eq!(muscles.len(), n);
+    let (mut q, u, udot) = (vec![0.0; n], vec![0.05; n], vec![-40.0; n]);
+    for &i in &muscles {
+        let Force::Muscle {
+            parameters: p,
+            path,
+            ..
+        } = &model.forces[i].force
+        else {
+            panic!()
+        };
+        let k = model
+            .coordinates
+            .iter()
+            .position(|c| c.name == format!("length_{}", model.forces[i].name))
+            .unwrap();
+        assert!(path.function_based.is_none());
+        q[k] = p.tendon_slack_length + 0.95 * p.optimal_fiber_length;
+    }
+    let fr = so.solve(&q, &u, &udot, &[], 0.0).unwrap();
+    assert!(fr.solution.optimal, "{:?}", fr.solution.note);
+    for (j, &i) in muscles.iter().enumerate() {
+        let name = &model.forces[i].name;
+        let (built, _) = Built::new(&model, name);
+        let k = model
+            .coordinates
+            .iter()
+            .position(|c| c.name == format!("length_{name}"))
+            .unwrap();
+        // The path length is |q| through the points' positions: q to rounding.
+        let expected = built.capacity(q[k], u[k]);
+        assert!(
+            (fr.max_force[j] - expected).abs() <= 1e-12 * expected.abs(),
+            "{name}: {} vs {expected}",
+            fr.max_force[j]
+        );
+        let x = 40.0 / fr.max_force[j];
+        assert!(
+            (fr.activation[j] - x).abs() <= 1e-12,
+            "{name}: {} vs {x}",
+            fr.activation[j]
+        );
+    }
+    assert!(fr.eom_residual_relative() <= 1e-12);
+}
