@@ -303,7 +303,7 @@ components:
       type: object
       additionalProperties: false
       required: [from]
-      description: 'Compute the actuator forces instead of sending them: static_optimization = OpenSim 4.6''s Static Optimization at the analysed frames (sum of squared activations and controls over every actuator, subject to the equations of motion at the request''s q, u, u̇; Thelen2003Muscle force capacity with a rigid tendon, activations 0.01..1). The answer then has a "forces" block (estimated: true, the method, per-frame convergence, the reserves'' share, activations and forces) and says so in its warnings where the reserves carry more than 10 % of the joint moments. Models with other muscle classes, or with locked or coupled coordinates, are refused (422).'
+      description: 'Compute the actuator forces instead of sending them: static_optimization = OpenSim 4.6''s Static Optimization at the analysed frames (sum of squared activations and controls over every actuator, subject to the equations of motion at the request''s q, u, u̇; the muscles'' force capacity with a rigid tendon as OpenSim computes it for Thelen2003Muscle, Millard2012EquilibriumMuscle and DeGrooteFregly2016Muscle, muscle activations from their min_control (0.01 for Thelen and Millard muscles) to 1). The answer then has a "forces" block (estimated: true, the method, per-frame convergence, the reserves'' share, activations and forces) and says so in its warnings where the reserves carry more than 10 % of the joint moments. Models with other muscle classes, or with locked or coupled coordinates, are refused (422).'
       properties:
         from: {type: string, enum: [static_optimization]}
     ExternalForce:

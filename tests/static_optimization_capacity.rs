@@ -55,7 +55,7 @@ fn nums(v: &Value) -> Vec<f64> {
 }
 
 enum Built {
-    Millard(MillardMuscle),
+    Millard(Box<MillardMuscle>),
     DeGroote(DeGrooteMuscle),
 }
 
@@ -66,9 +66,9 @@ impl Built {
             panic!("{name} is not a muscle")
         };
         let built = match (&parameters.millard, &parameters.degroote) {
-            (Some(c), _) => {
-                Built::Millard(MillardMuscle::new(parameters, c, e.control_range[0]).unwrap())
-            }
+            (Some(c), _) => Built::Millard(Box::new(
+                MillardMuscle::new(parameters, c, e.control_range[0]).unwrap(),
+            )),
             (_, Some(c)) => Built::DeGroote(DeGrooteMuscle::new(parameters, c).unwrap()),
             _ => panic!("{name}: {}", e.class),
         };

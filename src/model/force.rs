@@ -16,8 +16,9 @@ pub struct MuscleParameters {
     pub max_contraction_velocity: f64,
     /// The Thelen2003Muscle curves, for that class only (other classes have other curves).
     pub thelen: Option<ThelenCurves>,
-    /// The Millard2012EquilibriumMuscle properties, for that class only.
-    pub millard: Option<MillardCurves>,
+    /// The Millard2012EquilibriumMuscle properties, for that class only (boxed: they are
+    /// large beside the other force elements).
+    pub millard: Option<Box<MillardCurves>>,
     /// The DeGrooteFregly2016Muscle properties, for that class only.
     pub degroote: Option<DeGrooteCurves>,
 }

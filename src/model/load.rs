@@ -1043,7 +1043,7 @@ impl Loader {
                 None
             };
             let millard = if class == "Millard2012EquilibriumMuscle" {
-                Some(millard_curves(&prop, &num, &boolean)?)
+                Some(Box::new(millard_curves(&prop, &num, &boolean)?))
             } else {
                 None
             };
@@ -1862,24 +1862,6 @@ fn coordinate(
     })
 }
 
-#[cfg(test)]
-mod tests {
-    use super::normalize;
-
-    #[test]
-    fn component_paths_normalize() {
-        assert_eq!(
-            normalize("/jointset/knee_r/../hip_r/x"),
-            "/jointset/hip_r/x"
-        );
-        assert_eq!(normalize("/bodyset/femur_r"), "/bodyset/femur_r");
-        assert_eq!(
-            normalize("/jointset/knee_r/./femur_r_offset"),
-            "/jointset/knee_r/femur_r_offset"
-        );
-    }
-}
-
 /// A Millard2012EquilibriumMuscle's curve properties: the muscle's own (`prop`, `num` and
 /// `boolean` read the element or its class's `<defaults>` entry) and those of its
 /// `<ActiveForceLengthCurve>` and `<ForceVelocityCurve>` children; absent elements take
@@ -1957,4 +1939,22 @@ fn millard_curves<'a, 'i>(
         concentric_curviness: curve_num(fv, "concentric_curviness", d.concentric_curviness)?,
         eccentric_curviness: curve_num(fv, "eccentric_curviness", d.eccentric_curviness)?,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::normalize;
+
+    #[test]
+    fn component_paths_normalize() {
+        assert_eq!(
+            normalize("/jointset/knee_r/../hip_r/x"),
+            "/jointset/hip_r/x"
+        );
+        assert_eq!(normalize("/bodyset/femur_r"), "/bodyset/femur_r");
+        assert_eq!(
+            normalize("/jointset/knee_r/./femur_r_offset"),
+            "/jointset/knee_r/femur_r_offset"
+        );
+    }
 }

@@ -12,6 +12,10 @@
 //! operations, so that the values are OpenSim's to rounding (bit for bit where the compiler
 //! keeps the order).
 
+// The parameter checks are written `!(valid)` so that a NaN fails them, as in OpenSim (where
+// every comparison with NaN is false).
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 use crate::model::function::GcvSpline;
 
 /// `SimTK::Eps`.
@@ -65,7 +69,7 @@ fn bezier(u: f64, p: &[f64; 6]) -> f64 {
     let t10 = u1 * 20.0;
     let t11 = u2 * 30.0;
     let t15 = u0 * 10.0;
-    p[0] * (u0 * (-1.0) + t2 - t3 + t4 - t5 + u5 * 1.0)
+    p[0] * (-u0 + t2 - t3 + t4 - t5 + u5 * 1.0)
         + p[1] * (t9 - t10 + t11 + u3 * (-20.0) + t5)
         + p[2] * (-t15 + u1 * 30.0 - t11 + t4)
         + p[3] * (t15 - t10 + t3)
@@ -93,13 +97,7 @@ fn bezier_du(u: f64, p: &[f64; 6]) -> f64 {
 }
 
 fn clamp_u(u: f64) -> f64 {
-    if u < 0.0 {
-        0.0
-    } else if u > 1.0 {
-        1.0
-    } else {
-        u
-    }
+    u.clamp(0.0, 1.0)
 }
 
 /// `calcQuinticBezierCornerControlPoints`: the segment from (x0, y0) with slope dydx0 to
@@ -273,7 +271,7 @@ impl SmoothSegmentedFunction {
                 format!("max_eccentric_velocity_force_multiplier must be > 1 (it is {fmax_e})"),
             ),
             (
-                dydx_c >= 0.0 && dydx_c < 1.0,
+                (0.0..1.0).contains(&dydx_c),
                 format!("concentric_slope_at_vmax must be >= 0 and < 1 (it is {dydx_c})"),
             ),
             (

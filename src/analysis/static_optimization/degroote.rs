@@ -15,6 +15,9 @@
 //!
 //! The passive and damping forces play no part.
 
+// The property checks are written `!(valid)` so that a NaN fails them, as in OpenSim.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 use crate::analysis::static_optimization::bezier::CurveError;
 use crate::analysis::static_optimization::MaxActiveForce;
 use crate::model::force::{DeGrooteCurves, MuscleParameters};

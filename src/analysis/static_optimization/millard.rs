@@ -21,6 +21,9 @@
 //!
 //! The fiber damping force, the passive fiber force and tendon compliance play no part.
 
+// The property checks are written `!(valid)` so that a NaN fails them, as in OpenSim.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 use crate::analysis::static_optimization::bezier::{CurveError, SmoothSegmentedFunction, SQRT_EPS};
 use crate::analysis::static_optimization::MaxActiveForce;
 use crate::model::force::{MillardCurves, MuscleParameters};
@@ -269,8 +272,6 @@ impl MillardMuscle {
 
     /// The force capacity at activation 1 with a rigid tendon, at path length `mtu_length`
     /// (m) and lengthening speed `mtu_speed` (m/s).
-    // `!(l_f <= l_min)` as OpenSim tests it: a NaN length is not refused there.
-    #[allow(clippy::neg_cmp_op_on_partial_ord)]
     pub fn max_active_force(
         &self,
         mtu_length: f64,

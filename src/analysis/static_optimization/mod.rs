@@ -7,8 +7,10 @@
 //!              min_control_i ≤ x_i ≤ max_control_i,
 //!
 //! R_i the actuator's generalized force per unit force (a muscle's: its moment arms), Fmax_i a
-//! muscle's force capacity at activation 1 with a rigid tendon ([`max_force`]) or the
-//! actuator's optimal force, F_passive the model's passive force elements. The forces are
+//! muscle's force capacity at activation 1 with a rigid tendon (OpenSim's
+//! `calcInextensibleTendonActiveFiberForce`, per class: [`max_force`] for Thelen2003Muscle,
+//! [`millard`] for Millard2012EquilibriumMuscle, [`degroote`] for DeGrooteFregly2016Muscle;
+//! other classes are refused) or the actuator's optimal force, F_passive the model's passive force elements. The forces are
 //! x_i·Fmax_i exactly: no passive fiber force, no tendon compliance, no muscle states. The
 //! program is solved to its optimum ([`qp`]); each frame says whether that was verified.
 //!
