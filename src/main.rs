@@ -317,6 +317,9 @@ enum Command {
         /// Also write <trial>_StaticOptimization_activation.sto and _force.sto into this folder
         #[arg(long)]
         sto: Option<PathBuf>,
+        /// Objective exponent p: minimise the sum of |activation|^p (OpenSim's activation_exponent). 2, OpenSim's default, is the exact QP; other values in (1, 10] are solved with power cones and their KKT conditions verified per frame
+        #[arg(long, default_value_t = 2.0)]
+        activation_exponent: f64,
     },
     /// Write the built-in model's swing fixture trial (OpenSim files + JSON) into a folder.
     MakeFixture {
@@ -538,6 +541,7 @@ fn main() -> ExitCode {
             times,
             angles,
             sto,
+            activation_exponent,
         } => static_optimization::run(&StaticOptimizationArgs {
             model,
             actuators,
@@ -551,6 +555,7 @@ fn main() -> ExitCode {
             times,
             angles: angle_unit(angles),
             sto,
+            activation_exponent: Some(activation_exponent),
         }),
         Command::MakeFixture { out, force } => make_fixture(&out, force),
         Command::BenchIaa {

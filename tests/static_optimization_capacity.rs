@@ -30,7 +30,9 @@ use std::process::Command;
 
 use gaitdecomp::analysis::generalized_forces::actuator_columns;
 use gaitdecomp::analysis::static_optimization::{Bound, DeGrooteMuscle, MillardMuscle};
-use gaitdecomp::commands::static_optimization::{read, solve, StaticOptimizationArgs};
+use gaitdecomp::commands::static_optimization::{
+    read, solve, solve_with_exponent, StaticOptimizationArgs,
+};
 use gaitdecomp::dynamics::{update_positions, update_velocities, Data};
 use gaitdecomp::geometry::{path_geometry, PathScratch};
 use gaitdecomp::model::{Force, Model};
@@ -343,6 +345,39 @@ fn gait10dof18musc_static_optimization_is_feasible_and_optimal() {
     assert!(w_primal <= 1e-9, "{w_primal:e}");
     assert!(w_stationarity <= 1e-9, "{w_stationarity:e}");
     assert!(min_multiplier >= -1e-9, "{min_multiplier:e}");
+
+    // Beyond OpenSim's default: the activation exponent 3 (Σ|x|³, power cones and the
+    // verified Newton finish), every frame verified, its equations of motion met, and each
+    // solution optimal for its own objective against the other (both are feasible).
+    let cubed = solve_with_exponent(read(&args).unwrap(), args.from, args.to, &[], 3.0).unwrap();
+    let verified = cubed
+        .frames
+        .iter()
+        .filter(|f| f.frame.solution.optimal)
+        .count();
+    let eom = cubed
+        .frames
+        .iter()
+        .map(|f| f.frame.eom_residual_relative())
+        .fold(0.0, f64::max);
+    println!("gait10dof18musc, activation exponent 3: {verified} of {frames} frames verified, EoM {eom:.1e} of scale");
+    assert_eq!(verified, frames);
+    assert!(eom <= 1e-9, "{eom:e}");
+    for (sq, cu) in run.frames.iter().zip(&cubed.frames) {
+        let sum = |x: &[f64], p: f64| x.iter().map(|v| v.abs().powf(p)).sum::<f64>();
+        let (xs, xc) = (&sq.frame.activation, &cu.frame.activation);
+        assert!(
+            sum(xc, 3.0) <= sum(xs, 3.0) * (1.0 + 1e-12),
+            "row {}",
+            sq.row
+        );
+        assert!(
+            sum(xs, 2.0) <= sum(xc, 2.0) * (1.0 + 1e-12),
+            "row {}",
+            sq.row
+        );
+        assert!((cu.frame.objective - sum(xc, 3.0)).abs() <= 1e-12 * cu.frame.objective);
+    }
 }
 
 /// What cannot be computed is refused with what, where and how to proceed, never a panic:

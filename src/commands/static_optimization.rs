@@ -34,6 +34,8 @@ pub struct StaticOptimizationArgs {
     pub angles: Option<AngleUnit>,
     /// Also write `<trial>_StaticOptimization_activation.sto` and `_force.sto` here.
     pub sto: Option<PathBuf>,
+    /// The objective's exponent p (Σ|x|^p); None: 2, OpenSim's default (the exact QP).
+    pub activation_exponent: Option<f64>,
 }
 
 /// One solved frame and the row it was solved at.
@@ -47,6 +49,8 @@ pub struct StaticOptimizationRun {
     pub inputs: TrialInputs,
     pub actuators: Vec<usize>,
     pub frames: Vec<SolvedFrame>,
+    /// The objective's exponent p (Σ|x|^p).
+    pub activation_exponent: f64,
 }
 
 /// Reads the inputs: q and u as given with u̇ from the spline of u (OpenSim's own), or q, u
@@ -88,12 +92,24 @@ pub fn solve(
     to: Option<f64>,
     times: &[f64],
 ) -> Result<StaticOptimizationRun, Error> {
+    solve_with_exponent(inputs, from, to, times, 2.0)
+}
+
+/// [`solve`] with the objective Σ|x|^p (`p` = 2: OpenSim's default, the exact QP).
+pub fn solve_with_exponent(
+    inputs: TrialInputs,
+    from: Option<f64>,
+    to: Option<f64>,
+    times: &[f64],
+    p: f64,
+) -> Result<StaticOptimizationRun, Error> {
     let rows = select_rows(&inputs.kinematics, from, to, times)?;
-    let (actuators, frames) = solve_rows(&inputs, &rows)?;
+    let (actuators, frames) = solve_rows_with_exponent(&inputs, &rows, p)?;
     Ok(StaticOptimizationRun {
         inputs,
         actuators,
         frames,
+        activation_exponent: p,
     })
 }
 
@@ -103,6 +119,15 @@ pub fn solve_rows(
     inputs: &TrialInputs,
     rows: &[usize],
 ) -> Result<(Vec<usize>, Vec<SolvedFrame>), Error> {
+    solve_rows_with_exponent(inputs, rows, 2.0)
+}
+
+/// [`solve_rows`] with the objective Σ|x|^p.
+pub fn solve_rows_with_exponent(
+    inputs: &TrialInputs,
+    rows: &[usize],
+    p: f64,
+) -> Result<(Vec<usize>, Vec<SolvedFrame>), Error> {
     let kin = &inputs.kinematics;
     let span = [kin.time[rows[0]], kin.time[rows[rows.len() - 1]]];
     let loads = LoadSplines::fit(&inputs.model, &inputs.external, span)?;
@@ -110,7 +135,9 @@ pub fn solve_rows(
         .udot
         .as_ref()
         .expect("static optimization inputs have u̇");
-    let mut optimizer = StaticOptimizer::new(&inputs.model)?;
+    let mut optimizer = StaticOptimizer::new(&inputs.model)?
+        .with_activation_exponent(p)
+        .map_err(|e| e.at("--activation-exponent"))?;
     let mut poses = Data::new(&inputs.model);
     let (mut applied, mut norms) = (Vec::new(), Vec::new());
     let mut frames = Vec::with_capacity(rows.len());
@@ -253,7 +280,13 @@ pub fn estimated_forces(inputs: &TrialInputs, rows: &[usize]) -> Result<Estimate
 /// Reads, solves, reports (and writes the .sto files when asked).
 pub fn run(args: &StaticOptimizationArgs) -> Result<(Value, Vec<String>), Error> {
     let inputs = read(args)?;
-    let run = solve(inputs, args.from, args.to, &args.times)?;
+    let run = solve_with_exponent(
+        inputs,
+        args.from,
+        args.to,
+        &args.times,
+        args.activation_exponent.unwrap_or(2.0),
+    )?;
     let mut warnings = run.inputs.warnings.clone();
     let not_optimal = run
         .frames
@@ -395,14 +428,27 @@ pub fn report(run: &StaticOptimizationRun) -> Value {
         .iter()
         .filter(|f| f.frame.solution.optimal)
         .count();
+    let p = run.activation_exponent;
+    let (objective, solver) = if p == 2.0 {
+        (
+            "sum of squared activations and controls over every actuator (activation_exponent 2)"
+                .to_string(),
+            "clarabel (interior point), then the exact active-set finish (see convergence)",
+        )
+    } else {
+        (
+            format!("sum of |activation or control|^{p} over every actuator (activation_exponent {p}; OpenSim's default and reference runs use 2)"),
+            "clarabel with power cones (interior point), then Newton's method on the KKT conditions of its active set, verified (see convergence)",
+        )
+    };
     json!({
         "generator": {"software": "gaitdecomp", "version": env!("CARGO_PKG_VERSION"), "analysis": "static optimization"},
         "settings": {
-            "objective": "sum of squared activations and controls over every actuator (activation_exponent 2)",
+            "objective": objective,
             "constraints": "sum_i R_i Fmax_i x_i = M u̇ − G − C − F_ext − F_passive on every coordinate",
             "max_force": "muscles: OpenSim's calcInextensibleTendonActiveFiberForce(state, 1) (use_muscle_physiology): the rigid-tendon active fiber force at activation 1, along the tendon for Thelen2003Muscle and Millard2012EquilibriumMuscle, the fiber's own for DeGrooteFregly2016Muscle (as OpenSim returns it); other actuators: optimal_force",
             "not_included": ["passive fiber force", "tendon compliance", "muscle states"],
-            "solver": "clarabel (interior point), then the exact active-set finish (see convergence)",
+            "solver": solver,
             "kinematics": run.inputs.processing,
         },
         "coordinates": coords,

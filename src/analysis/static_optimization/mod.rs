@@ -22,6 +22,7 @@ pub mod bezier;
 pub mod degroote;
 pub mod max_force;
 pub mod millard;
+pub mod power;
 pub mod qp;
 
 use nalgebra::{DMatrix, DVector};
@@ -63,7 +64,8 @@ pub struct SoFrame {
     pub force: Vec<f64>,
     /// Fmax (N; N·m).
     pub max_force: Vec<f64>,
-    /// Σ x² over every actuator, and over the muscles only.
+    /// Σ x² (Σ|x|^p with another activation exponent) over every actuator, and over the
+    /// muscles only.
     pub objective: f64,
     pub objective_muscles: f64,
     /// M·u̇ − G − C − F_ext − F_passive per coordinate (N·m or N).
@@ -118,6 +120,8 @@ pub struct StaticOptimizer<'m> {
     passive: Vec<PassiveElement>,
     /// Per actuator: the muscle's capacity model (None for other actuators).
     capacity: Vec<Option<CapacityModel>>,
+    /// The objective's exponent p (Σ|x|^p; OpenSim's activation_exponent, 2 by default).
+    exponent: f64,
     data: Data,
     scratch: PathScratch,
     columns: DMatrix<f64>,
@@ -232,11 +236,33 @@ impl<'m> StaticOptimizer<'m> {
             single: DMatrix::zeros(n, 1),
             actuators,
             capacity,
+            exponent: 2.0,
             passive,
             data: Data::new(model),
             scratch: PathScratch::new(),
             external: vec![0.0; n],
         })
+    }
+
+    /// Minimise Σ|x|^p instead of Σx² (OpenSim's `activation_exponent`, beyond what its
+    /// reference runs use): p in (1, 10]; p = 2 stays the exact QP, other exponents are solved
+    /// by [`power`].
+    pub fn with_activation_exponent(mut self, p: f64) -> Result<Self, InputError> {
+        let (low, high) = power::EXPONENT_RANGE;
+        if !(p > low && p <= high) {
+            return Err(InputError::new(
+                "invalid-activation-exponent",
+                format!("the activation exponent must be above {low} and at most {high} (it is {p})"),
+            )
+            .with_hint("2 is OpenSim's default (the sum of squared activations); exponents at or below 1 make the program non-strictly convex or non-convex"));
+        }
+        self.exponent = p;
+        Ok(self)
+    }
+
+    /// The objective's exponent.
+    pub fn activation_exponent(&self) -> f64 {
+        self.exponent
     }
 
     /// The optimized actuators (indices into the model's forces), in ForceSet order.
@@ -344,7 +370,11 @@ impl<'m> StaticOptimizer<'m> {
             .iter()
             .map(|&i| (m.forces[i].control_range[0], m.forces[i].control_range[1]))
             .unzip();
-        let mut solution = qp::solve(&a, tau.as_slice(), &lo, &hi);
+        let mut solution = if self.exponent == 2.0 {
+            qp::solve(&a, tau.as_slice(), &lo, &hi)
+        } else {
+            power::solve(&a, tau.as_slice(), &lo, &hi, self.exponent)
+        };
         if !solution.unmet_equations.is_empty() {
             let names: Vec<String> = solution
                 .unmet_equations
@@ -367,13 +397,15 @@ impl<'m> StaticOptimizer<'m> {
                 }
             }
         }
-        let objective = x.iter().map(|v| v * v).sum();
+        let p = self.exponent;
+        let term = |v: f64| if p == 2.0 { v * v } else { v.abs().powf(p) };
+        let objective = x.iter().map(|&v| term(v)).sum();
         let objective_muscles = self
             .actuators
             .iter()
             .zip(&x)
             .filter(|(&i, _)| m.forces[i].force.is_muscle())
-            .map(|(_, v)| v * v)
+            .map(|(_, &v)| term(v))
             .sum();
         Ok(SoFrame {
             activation: x,

@@ -20,7 +20,7 @@ use nalgebra::{DMatrix, DVector};
 
 /// A variable closer than this to a bound (relative to max(1, |bound|)) in the interior-point
 /// solution starts the finish at that bound.
-const AT_BOUND: f64 = 1e-7;
+pub(crate) const AT_BOUND: f64 = 1e-7;
 /// Steps of the exact finish before it gives up (it needs 1–3 from the interior point).
 const MAX_ACTIVE_SET_STEPS: usize = 50;
 
@@ -63,17 +63,29 @@ pub struct QpSolution {
 /// largest |b|, or of 1) and is left out; otherwise the program has no solution, which the
 /// result says.
 pub fn solve(a: &DMatrix<f64>, b: &[f64], lo: &[f64], hi: &[f64]) -> QpSolution {
+    solve_with(a, b, lo, hi, solve_rows)
+}
+
+/// [`solve`]'s handling of the rows no variable acts on, around another program's solver
+/// (`inner` solves the kept rows).
+pub(crate) fn solve_with(
+    a: &DMatrix<f64>,
+    b: &[f64],
+    lo: &[f64],
+    hi: &[f64],
+    inner: impl Fn(&DMatrix<f64>, &[f64], &[f64], &[f64]) -> QpSolution,
+) -> QpSolution {
     let scale = b.iter().map(|v| v.abs()).fold(1.0, f64::max);
     let empty: Vec<usize> = (0..a.nrows())
         .filter(|&r| a.row(r).iter().all(|&v| v == 0.0))
         .collect();
     if empty.is_empty() {
-        return solve_rows(a, b, lo, hi);
+        return inner(a, b, lo, hi);
     }
     let kept: Vec<usize> = (0..a.nrows()).filter(|r| !empty.contains(r)).collect();
     let a_kept = a.select_rows(kept.iter());
     let b_kept: Vec<f64> = kept.iter().map(|&r| b[r]).collect();
-    let mut s = solve_rows(&a_kept, &b_kept, lo, hi);
+    let mut s = inner(&a_kept, &b_kept, lo, hi);
     let unmet: Vec<usize> = empty
         .iter()
         .copied()
