@@ -33,7 +33,8 @@ import math
 import os
 import sys
 
-import opensim as osim
+sys.dont_write_bytecode = True  # importing the sibling script writes no __pycache__
+import opensim as osim  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(os.path.dirname(HERE))
@@ -295,6 +296,7 @@ def sliders():
 
 
 def main():
+    osim.Logger.removeFileSink()  # no opensim.log beside the data
     osim.Logger.setLevelString("error")
     doc = {
         "generator": {"software": "OpenSim Python API", "version": osim.GetVersionAndDate(),
