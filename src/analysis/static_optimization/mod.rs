@@ -7,8 +7,10 @@
 //!              min_control_i ≤ x_i ≤ max_control_i,
 //!
 //! R_i the actuator's generalized force per unit force (a muscle's: its moment arms), Fmax_i a
-//! muscle's force capacity at activation 1 with a rigid tendon ([`max_force`]) or the
-//! actuator's optimal force, F_passive the model's passive force elements. The forces are
+//! muscle's force capacity at activation 1 with a rigid tendon (OpenSim's
+//! `calcInextensibleTendonActiveFiberForce`, per class: [`max_force`] for Thelen2003Muscle,
+//! [`millard`] for Millard2012EquilibriumMuscle, [`degroote`] for DeGrooteFregly2016Muscle;
+//! other classes are refused) or the actuator's optimal force, F_passive the model's passive force elements. The forces are
 //! x_i·Fmax_i exactly: no passive fiber force, no tendon compliance, no muscle states. The
 //! program is solved to its optimum ([`qp`]); each frame says whether that was verified.
 //!
@@ -22,7 +24,11 @@
 //! z_c = e_c + Σ_d s·f′_d·e_d over the dependents coupled to c. Same feasible set, same optimum
 //! as OpenSim's; the rows of the constrained coordinates are carried by the constraint forces.
 
+pub mod bezier;
+pub mod degroote;
 pub mod max_force;
+pub mod millard;
+pub mod power;
 pub mod qp;
 pub mod reduced;
 
@@ -36,8 +42,25 @@ use crate::geometry::{path_geometry, PathScratch};
 use crate::model::{Force, Model};
 use crate::trial::AppliedLoad;
 
+pub use degroote::DeGrooteMuscle;
 pub use max_force::{thelen_max_active_force, MaxActiveForce};
+pub use millard::MillardMuscle;
 pub use qp::{Bound, QpSolution};
+
+/// The muscle classes whose force capacity static optimization computes.
+pub const SUPPORTED_MUSCLE_CLASSES: &[&str] = &[
+    "Thelen2003Muscle",
+    "Millard2012EquilibriumMuscle",
+    "DeGrooteFregly2016Muscle",
+];
+
+/// One muscle's capacity model, built once per optimizer.
+#[derive(Debug, Clone, PartialEq)]
+pub enum CapacityModel {
+    Thelen,
+    Millard(Box<MillardMuscle>),
+    DeGroote(DeGrooteMuscle),
+}
 
 /// One frame's result, per actuator in [`StaticOptimizer::actuators`] order.
 #[derive(Debug, Clone, PartialEq)]
@@ -48,7 +71,8 @@ pub struct SoFrame {
     pub force: Vec<f64>,
     /// Fmax (N; N·m).
     pub max_force: Vec<f64>,
-    /// Σ x² over every actuator, and over the muscles only.
+    /// Σ x² (Σ|x|^p with another activation exponent) over every actuator, and over the
+    /// muscles only.
     pub objective: f64,
     pub objective_muscles: f64,
     /// M·u̇ − G − C − F_ext − F_passive per coordinate (N·m or N).
@@ -103,6 +127,10 @@ pub struct StaticOptimizer<'m> {
     model: &'m Model,
     actuators: Vec<usize>,
     passive: Vec<PassiveElement>,
+    /// Per actuator: the muscle's capacity model (None for other actuators).
+    capacity: Vec<Option<CapacityModel>>,
+    /// The objective's exponent p (Σ|x|^p; OpenSim's activation_exponent, 2 by default).
+    exponent: f64,
     data: Data,
     scratch: PathScratch,
     columns: DMatrix<f64>,
@@ -116,8 +144,9 @@ pub struct StaticOptimizer<'m> {
 
 impl<'m> StaticOptimizer<'m> {
     /// Checks that the model is one this static optimization solves as OpenSim does: every
-    /// muscle a Thelen2003Muscle (the class whose force capacity is implemented), no locked or
-    /// coupled coordinates, at least one actuator.
+    /// muscle of a class whose force capacity is implemented ([`SUPPORTED_MUSCLE_CLASSES`]),
+    /// with properties OpenSim accepts, no locked or coupled coordinates, at least one
+    /// actuator.
     pub fn new(model: &'m Model) -> Result<Self, InputError> {
         let actuators: Vec<usize> = (0..model.forces.len())
             .filter(|&i| model.forces[i].applies_force && model.forces[i].force.is_actuator())
@@ -134,7 +163,9 @@ impl<'m> StaticOptimizer<'m> {
             .filter_map(|&i| {
                 let f = &model.forces[i];
                 match &f.force {
-                    Force::Muscle { parameters, .. } if parameters.thelen.is_none() => {
+                    Force::Muscle { .. }
+                        if !SUPPORTED_MUSCLE_CLASSES.contains(&f.class.as_str()) =>
+                    {
                         Some(format!("{} ({})", f.name, f.class))
                     }
                     _ => None,
@@ -145,12 +176,45 @@ impl<'m> StaticOptimizer<'m> {
             return Err(InputError::new(
                 "unsupported-muscle-class",
                 format!(
-                    "static optimization computes the force capacity of Thelen2003Muscle only; {} muscle(s) of other classes: {}",
+                    "static optimization computes the force capacity of {} only; {} muscle(s) of other classes: {}",
+                    SUPPORTED_MUSCLE_CLASSES.join(", "),
                     unsupported.len(),
                     cut_list(&unsupported)
                 ),
             )
-            .with_hint("give the muscle forces instead (--forces), or use a model with Thelen2003Muscles"));
+            .with_hint("give the muscle forces instead (--forces), or convert the muscles to one of these classes (OpenSim's Thelen2003Muscle, Millard2012EquilibriumMuscle or DeGrooteFregly2016Muscle)"));
+        }
+        // Each muscle's curves, built as OpenSim finalizes the muscle.
+        let mut capacity = Vec::with_capacity(actuators.len());
+        for &i in &actuators {
+            let f = &model.forces[i];
+            let built = match &f.force {
+                Force::Muscle { parameters, .. } => {
+                    let built = if parameters.thelen.is_some() {
+                        Ok(CapacityModel::Thelen)
+                    } else if let Some(c) = &parameters.millard {
+                        MillardMuscle::new(parameters, c, f.control_range[0])
+                            .map(|m| CapacityModel::Millard(Box::new(m)))
+                    } else if let Some(c) = &parameters.degroote {
+                        DeGrooteMuscle::new(parameters, c).map(CapacityModel::DeGroote)
+                    } else {
+                        Err(bezier::CurveError(format!(
+                            "the properties of class {} were not read",
+                            f.class
+                        )))
+                    };
+                    Some(built.map_err(|e| {
+                        InputError::new(
+                            "invalid-muscle",
+                            format!("muscle {} ({}): {}", f.name, f.class, e.0),
+                        )
+                        .at(format!("/forceset/{}", f.name))
+                        .with_hint("OpenSim refuses this muscle too when it finalizes the model; correct the property in the .osim")
+                    })?)
+                }
+                _ => None,
+            };
+            capacity.push(built);
         }
         let prescribed: Vec<&str> = model
             .coordinates
@@ -181,6 +245,8 @@ impl<'m> StaticOptimizer<'m> {
             columns: DMatrix::zeros(n, actuators.len()),
             single: DMatrix::zeros(n, 1),
             actuators,
+            capacity,
+            exponent: 2.0,
             passive,
             data: Data::new(model),
             scratch: PathScratch::new(),
@@ -188,6 +254,27 @@ impl<'m> StaticOptimizer<'m> {
             reduction,
             udot_full: vec![0.0; n],
         })
+    }
+
+    /// Minimise Σ|x|^p instead of Σx² (OpenSim's `activation_exponent`, beyond what its
+    /// reference runs use): p in (1, 10]; p = 2 stays the exact QP, other exponents are solved
+    /// by [`power`].
+    pub fn with_activation_exponent(mut self, p: f64) -> Result<Self, InputError> {
+        let (low, high) = power::EXPONENT_RANGE;
+        if !(p > low && p <= high) {
+            return Err(InputError::new(
+                "invalid-activation-exponent",
+                format!("the activation exponent must be above {low} and at most {high} (it is {p})"),
+            )
+            .with_hint("2 is OpenSim's default (the sum of squared activations); exponents at or below 1 make the program non-strictly convex or non-convex"));
+        }
+        self.exponent = p;
+        Ok(self)
+    }
+
+    /// The objective's exponent.
+    pub fn activation_exponent(&self) -> f64 {
+        self.exponent
     }
 
     /// The optimized actuators (indices into the model's forces), in ForceSet order.
@@ -248,23 +335,37 @@ impl<'m> StaticOptimizer<'m> {
                     path, parameters, ..
                 } => {
                     let g = path_geometry(m, d, path, q, Some(u), &mut self.scratch, Some(column));
-                    let curves = parameters.thelen.as_ref().expect("checked in new");
-                    let capacity = thelen_max_active_force(
-                        parameters,
-                        curves,
-                        g.length,
-                        g.lengthening_speed,
-                    )
-                    .map_err(|e| {
-                        InputError::new(
-                            "force-velocity-diverged",
-                            format!(
-                                "at t = {time} s the force-velocity curve of muscle {} cannot be inverted at normalized fiber velocity {:.6} (as OpenSim's Thelen2003Muscle, which throws)",
-                                f.name, e.normalized_fiber_velocity
-                            ),
-                        )
-                        .with_hint("check the speeds (units, filtering) at that time")
-                    })?;
+                    let capacity = match self.capacity[j].as_ref().expect("built in new") {
+                        CapacityModel::Thelen => {
+                            let curves = parameters.thelen.as_ref().expect("checked in new");
+                            thelen_max_active_force(parameters, curves, g.length, g.lengthening_speed)
+                                .map_err(|e| {
+                                    InputError::new(
+                                        "force-velocity-diverged",
+                                        format!(
+                                            "at t = {time} s the force-velocity curve of muscle {} cannot be inverted at normalized fiber velocity {:.6} (as OpenSim's Thelen2003Muscle, which throws)",
+                                            f.name, e.normalized_fiber_velocity
+                                        ),
+                                    )
+                                    .with_hint("check the speeds (units, filtering) at that time")
+                                })?
+                        }
+                        CapacityModel::Millard(mm) => mm
+                            .max_active_force(g.length, g.lengthening_speed)
+                            .map_err(|e| {
+                                InputError::new(
+                                    "muscle-curve-failed",
+                                    format!(
+                                        "at t = {time} s the curves of muscle {} cannot be evaluated (path length {} m, speed {} m/s): {} (OpenSim throws here too)",
+                                        f.name, g.length, g.lengthening_speed, e.0
+                                    ),
+                                )
+                                .with_hint("check the kinematics at that time")
+                            })?,
+                        CapacityModel::DeGroote(dm) => {
+                            dm.max_active_force(g.length, g.lengthening_speed)
+                        }
+                    };
                     muscles.push(MuscleCapacity {
                         mtu_length: g.length,
                         mtu_lengthening_speed: g.lengthening_speed,
@@ -286,11 +387,18 @@ impl<'m> StaticOptimizer<'m> {
             .iter()
             .map(|&i| (m.forces[i].control_range[0], m.forces[i].control_range[1]))
             .unzip();
+        let program = |a: &DMatrix<f64>, b: &[f64]| {
+            if self.exponent == 2.0 {
+                qp::solve(a, b, &lo, &hi)
+            } else {
+                power::solve(a, b, &lo, &hi, self.exponent)
+            }
+        };
         let mut solution = match &self.reduction {
-            None => qp::solve(&a, tau.as_slice(), &lo, &hi),
+            None => program(&a, tau.as_slice()),
             Some(r) => {
                 let (ar, br) = r.rows(m, q, &a, tau.as_slice());
-                let mut s = qp::solve(&ar, &br, &lo, &hi);
+                let mut s = program(&ar, &br);
                 for k in &mut s.unmet_equations {
                     *k = r.free()[*k];
                 }
@@ -322,13 +430,15 @@ impl<'m> StaticOptimizer<'m> {
                 }
             }
         }
-        let objective = x.iter().map(|v| v * v).sum();
+        let p = self.exponent;
+        let term = |v: f64| if p == 2.0 { v * v } else { v.abs().powf(p) };
+        let objective = x.iter().map(|&v| term(v)).sum();
         let objective_muscles = self
             .actuators
             .iter()
             .zip(&x)
             .filter(|(&i, _)| m.forces[i].force.is_muscle())
-            .map(|(_, v)| v * v)
+            .map(|(_, &v)| term(v))
             .sum();
         Ok(SoFrame {
             activation: x,
