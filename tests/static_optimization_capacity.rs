@@ -516,4 +516,24 @@ fn slider_model_static_optimization_uses_each_class() {
         );
     }
     assert!(fr.eom_residual_relative() <= 1e-12);
+
+    // A DeGroote fiber of zero width at its tendon's slack length has no length: OpenSim's
+    // formulas give NaN there; the frame is refused, naming the muscle.
+    let k = model
+        .coordinates
+        .iter()
+        .position(|c| c.name == "length_degroote_defaults")
+        .unwrap();
+    let i = model.force_index("degroote_defaults").unwrap();
+    let Force::Muscle { parameters, .. } = &model.forces[i].force else {
+        panic!()
+    };
+    q[k] = parameters.tendon_slack_length;
+    let e = so.solve(&q, &u, &udot, &[], 0.25).err().unwrap();
+    assert_eq!(e.kind, "muscle-capacity-undefined");
+    assert!(
+        e.message.contains("degroote_defaults") && e.message.contains("t = 0.25 s"),
+        "{}",
+        e.message
+    );
 }

@@ -349,6 +349,18 @@ impl<'m> StaticOptimizer<'m> {
                             dm.max_active_force(g.length, g.lengthening_speed)
                         }
                     };
+                    // OpenSim's formulas give NaN where a fiber has no length (a DeGroote fiber
+                    // of zero width at the tendon's slack length): no program can be formed.
+                    if !capacity.max_force.is_finite() {
+                        return Err(InputError::new(
+                            "muscle-capacity-undefined",
+                            format!(
+                                "at t = {time} s the force capacity of muscle {} is not defined (path length {} m, speed {} m/s, fiber length {} m)",
+                                f.name, g.length, g.lengthening_speed, capacity.fiber_length
+                            ),
+                        )
+                        .with_hint("check the kinematics at that time, and the muscle's tendon_slack_length and optimal_fiber_length"));
+                    }
                     muscles.push(MuscleCapacity {
                         mtu_length: g.length,
                         mtu_lengthening_speed: g.lengthening_speed,

@@ -83,11 +83,16 @@ fn newton(
     let k = free.len();
     let a_free = a.select_columns(free.iter());
     let g_free = DVector::from_iterator(k, free.iter().map(|&i| gradient(x[i], p)));
-    let mut y = a_free
-        .transpose()
-        .svd(true, true)
-        .solve(&g_free, 1e-14)
-        .unwrap_or_else(|_| DVector::zeros(m));
+    // With every variable at a bound there is no stationarity to meet (and nothing to solve).
+    let mut y = if k == 0 {
+        DVector::zeros(m)
+    } else {
+        a_free
+            .transpose()
+            .svd(true, true)
+            .solve(&g_free, 1e-14)
+            .unwrap_or_else(|_| DVector::zeros(m))
+    };
     let g_scale = g_free.amax().max(1.0);
     let dual = p < 2.0;
     // The residuals, scaled, at (x, y); in the dual form x_F follows from y.
@@ -418,6 +423,16 @@ mod tests {
             assert!((gradient(s.x[0], p) * 2.0 - gradient(s.x[1], p)).abs() < 1e-9);
             assert!((s.x[0] + 2.0 * s.x[1] - 1.0).abs() < 1e-14);
         }
+    }
+
+    /// Every variable at a bound (x = hi solves A·x = b): verified, no panic on the empty
+    /// free set.
+    #[test]
+    fn every_variable_at_a_bound() {
+        let a = DMatrix::from_row_slice(1, 2, &[1.0, 1.0]);
+        let s = solve(&a, &[2.0], &[0.0, 0.0], &[1.0, 1.0], 3.0);
+        assert_eq!(s.x, vec![1.0, 1.0]);
+        assert!(s.primal_residual <= 1e-12, "{s:?}");
     }
 
     /// A bound that binds: x1 ≤ 0.2 on x1 + x2 = 1 gives (0.2, 0.8), the upper multiplier
