@@ -16,6 +16,7 @@ use gaitdecomp::commands::evaluate::{self, EvaluateArgs};
 use gaitdecomp::commands::iaa::{self, IaaArgs};
 use gaitdecomp::commands::static_optimization::{self, StaticOptimizationArgs};
 use gaitdecomp::io::storage::AngleUnit;
+use gaitdecomp::report::html;
 
 #[derive(Parser)]
 #[command(
@@ -274,6 +275,10 @@ enum Command {
         /// Reconstruction residual at t1 above which a coordinate is flagged (deg; m/100 for translations)
         #[arg(long, default_value_t = 1.0)]
         residual_threshold: f64,
+        /// Also write the HTML gait report (one self-contained file: the five figures, the
+        /// reconstruction check, the result embedded) to this path; the JSON still goes to stdout
+        #[arg(long)]
+        report: Option<PathBuf>,
     },
     /// Static optimization as OpenSim 4.6's (muscle activations and forces from the motion and
     /// the ground reaction, per frame), as JSON on stdout.
@@ -406,6 +411,26 @@ fn make_fixture(
     ))
 }
 
+/// Writes the HTML report of an analysis document.
+fn write_report(
+    path: &std::path::Path,
+    doc: &serde_json::Value,
+    model: &gaitdecomp::model::Model,
+    model_file: String,
+    trial_file: String,
+) -> Result<(), gaitdecomp::Error> {
+    let ctx = html::Context::for_model(model, model_file, trial_file);
+    let text = html::render(doc, &ctx).map_err(|e| {
+        gaitdecomp::Error::from(gaitdecomp::InputError::new("report-failed", e.to_string()))
+    })?;
+    std::fs::write(path, text).map_err(|e| {
+        gaitdecomp::Error::from(
+            gaitdecomp::InputError::new("file-unwritable", format!("cannot write the report: {e}"))
+                .at(path.display().to_string()),
+        )
+    })
+}
+
 fn serve(f: ServeFlags) -> ExitCode {
     let config = gaitdecomp::service::Config {
         listen: f.listen,
@@ -466,6 +491,7 @@ fn main() -> ExitCode {
             no_time_series,
             threads,
             residual_threshold,
+            report,
         } => {
             let interval = if !events.is_empty() {
                 match events
@@ -497,8 +523,15 @@ fn main() -> ExitCode {
                     to: iaa.to,
                 })
             };
+            // What the report's header names: the files' names as given.
+            let file_name = |p: &std::path::Path| {
+                p.file_name()
+                    .map(|n| n.to_string_lossy().into_owned())
+                    .unwrap_or_else(|| p.display().to_string())
+            };
+            let (model_file, trial_file) = (file_name(&iaa.model), file_name(&iaa.kinematics));
             interval.and_then(|interval| {
-                analyze::run(&AnalyzeArgs {
+                let args = AnalyzeArgs {
                     iaa: iaa.into_args(),
                     interval,
                     side: side.map(|s| match s {
@@ -514,14 +547,21 @@ fn main() -> ExitCode {
                     event_threshold,
                     event_hysteresis,
                     velocities,
-                    time_series: !no_time_series,
+                    // the report always has Fig. 1, which draws the time series
+                    time_series: !no_time_series || report.is_some(),
                     threads,
                     residual_threshold,
-                })
-                .map(|o| {
-                    eprint!("{}", o.summary);
-                    (o.document, o.warnings)
-                })
+                };
+                let (o, inputs) = analyze::run_keeping_inputs(&args)?;
+                eprint!("{}", o.summary);
+                let mut doc = o.document;
+                if let Some(path) = &report {
+                    write_report(path, &doc, &inputs.model, model_file, trial_file)?;
+                }
+                if no_time_series {
+                    html::without_time_series(&mut doc);
+                }
+                Ok((doc, o.warnings))
             })
         }
         Command::StaticOptimization {

@@ -663,13 +663,19 @@ pub struct AnalyzeOutput {
 
 /// Reads the files of `args` and runs the analysis.
 pub fn run(args: &AnalyzeArgs) -> Result<AnalyzeOutput, Error> {
+    run_keeping_inputs(args).map(|(out, _)| out)
+}
+
+/// The same, and the inputs it read (the HTML report reads the model's name and conventions).
+pub fn run_keeping_inputs(args: &AnalyzeArgs) -> Result<(AnalyzeOutput, TrialInputs), Error> {
     let inputs = read_inputs(&args.iaa)?;
     let overrides = read_overrides(&args.groups)?;
     let forces = match &args.iaa.forces {
         Some(p) => Some(Storage::read(p)?),
         None => None,
     };
-    analyze(&inputs, forces.as_ref(), &overrides, args)
+    let out = analyze(&inputs, forces.as_ref(), &overrides, args)?;
+    Ok((out, inputs))
 }
 
 /// The analysis on inputs already in memory (the service's entry point). `forces`: actuator
