@@ -39,6 +39,22 @@ paths:
         the change of every coordinate over the interval, induced velocities if asked, the
         reconstruction check, the events and processing used, and the model and version that
         computed it. The same analysis as the CLI `gaitdecomp analyze` (bit for bit).
+
+        The answer's media type follows `Accept` (RFC 9110 §12.5.1, q-values honoured; the most
+        specific range decides; equal qualities go to JSON): `application/json` (also for `*/*`,
+        `application/*` or no Accept) is the result document; `text/html` (or `text/*`, or a
+        browser's Accept) is the HTML gait report, one self-contained file (inline SVG and CSS,
+        no script needed to see it, A4 print): the reconstruction check in words first, the
+        header (model, trial, interval and how it was found, contact model, integration rule,
+        whether the forces were estimated), the warnings, and the paper's Figs. 1–5 for the swing
+        knee, with the result document embedded as `<script type="application/json"
+        id="gaitdecomp-result">` and every printed number tracing to it (`data-value`,
+        `data-source` JSON pointers, `data-scale`, `data-precision`). The report always has the
+        time series Fig. 1 draws (whatever `time_series` asks); the embedded document leaves out
+        only the per-contributor series. For the same files it is the file the CLI's `analyze
+        --report` writes (multipart: the parts' file names name the model and the trial, as the
+        CLI's file names do). Neither acceptable: 406 `not-acceptable`. Answers carry `Vary:
+        accept`.
       requestBody:
         required: true
         content:
@@ -61,13 +77,18 @@ paths:
               grf: {contentType: 'text/*, application/xml, application/octet-stream'}
       responses:
         '200':
-          description: The induced positions.
+          description: The induced positions (JSON), or the HTML gait report when Accept prefers text/html.
+          headers:
+            Vary: {schema: {type: string, const: accept}, description: The answer depends on Accept.}
           content:
             application/json:
               schema: {$ref: '#/components/schemas/InducedPositionsResult'}
+            text/html:
+              schema: {type: string, description: 'The HTML gait report (charset utf-8): one self-contained file with the five figures as inline SVG and the result document embedded.'}
         '400': {$ref: '#/components/responses/Problem'}
         '401': {$ref: '#/components/responses/Problem'}
         '404': {$ref: '#/components/responses/Problem'}
+        '406': {$ref: '#/components/responses/NotAcceptable'}
         '413': {$ref: '#/components/responses/Problem'}
         '415': {$ref: '#/components/responses/Problem'}
         '422': {$ref: '#/components/responses/Problem'}
@@ -110,6 +131,7 @@ paths:
         '400': {$ref: '#/components/responses/Problem'}
         '401': {$ref: '#/components/responses/Problem'}
         '404': {$ref: '#/components/responses/Problem'}
+        '406': {$ref: '#/components/responses/NotAcceptable'}
         '413': {$ref: '#/components/responses/Problem'}
         '415': {$ref: '#/components/responses/Problem'}
         '422': {$ref: '#/components/responses/Problem'}
@@ -138,6 +160,7 @@ paths:
               schema: {$ref: '#/components/schemas/ModelDescription'}
         '400': {$ref: '#/components/responses/Problem'}
         '401': {$ref: '#/components/responses/Problem'}
+        '406': {$ref: '#/components/responses/NotAcceptable'}
         '413': {$ref: '#/components/responses/Problem'}
         '415': {$ref: '#/components/responses/Problem'}
         '422': {$ref: '#/components/responses/Problem'}
@@ -228,6 +251,13 @@ components:
   responses:
     Problem:
       description: An RFC 9457 problem.
+      headers:
+        x-request-id: {schema: {type: string}, description: The request id (also in every log line).}
+      content:
+        application/problem+json:
+          schema: {$ref: '#/components/schemas/Problem'}
+    NotAcceptable:
+      description: Accept matches none of the media types the route answers (induced-positions application/json and text/html; the other POST routes application/json); the detail names them. The GET routes answer their one media type whatever Accept says.
       headers:
         x-request-id: {schema: {type: string}, description: The request id (also in every log line).}
       content:
@@ -565,7 +595,7 @@ components:
         missing-coordinate, missing-actuator, unknown-actuator, unknown-contact-body, time-out-of-range,
         time-grids-do-not-overlap, event-not-found, invalid-groups, bad-filter, too-few-frames,
         irregular-sampling, ...; unknown-model and not-found (404),
-        method-not-allowed (405), unsupported-media-type (415: a Content-Type, charset or encoding not accepted, of the body or of a part: part named), body-too-large and limit-exceeded (413),
+        method-not-allowed (405), not-acceptable (406: Accept matches no media type the route answers), unsupported-media-type (415: a Content-Type, charset or encoding not accepted, of the body or of a part: part named), body-too-large and limit-exceeded (413),
         unauthorized (401: no API key), invalid-token (401: a key that is not accepted), overloaded and shutting-down (503), deadline-exceeded (504),
         internal-error (500).
       required: [type, title, status, detail, instance, request_id]

@@ -59,6 +59,12 @@ pub enum ApiError {
     NotFound { path: String },
     /// A method the route does not have (405 `method-not-allowed`).
     MethodNotAllowed { allowed: &'static str },
+    /// No media type the route answers is acceptable to the client's Accept (406
+    /// `not-acceptable`).
+    NotAcceptable {
+        got: String,
+        available: &'static [&'static str],
+    },
     /// Content-Type not accepted (415 `unsupported-media-type`), of the body or of a part.
     UnsupportedMediaType {
         got: String,
@@ -145,6 +151,7 @@ impl ApiError {
             ApiError::UnknownModel { .. } => "unknown-model".into(),
             ApiError::NotFound { .. } => "not-found".into(),
             ApiError::MethodNotAllowed { .. } => "method-not-allowed".into(),
+            ApiError::NotAcceptable { .. } => "not-acceptable".into(),
             ApiError::UnsupportedMediaType { .. } | ApiError::UnsupportedEncoding { .. } => {
                 "unsupported-media-type".into()
             }
@@ -174,6 +181,7 @@ impl ApiError {
             }
             ApiError::UnknownModel { .. } | ApiError::NotFound { .. } => StatusCode::NOT_FOUND,
             ApiError::MethodNotAllowed { .. } => StatusCode::METHOD_NOT_ALLOWED,
+            ApiError::NotAcceptable { .. } => StatusCode::NOT_ACCEPTABLE,
             ApiError::UnsupportedMediaType { .. } | ApiError::UnsupportedEncoding { .. } => {
                 StatusCode::UNSUPPORTED_MEDIA_TYPE
             }
@@ -195,6 +203,9 @@ impl ApiError {
             ApiError::UnknownModel { .. } => "Unknown model id".into(),
             ApiError::NotFound { .. } => "No such route".into(),
             ApiError::MethodNotAllowed { .. } => "Method not allowed on this route".into(),
+            ApiError::NotAcceptable { .. } => {
+                "The answer cannot be given in a media type the client accepts".into()
+            }
             ApiError::UnsupportedMediaType { .. } | ApiError::UnsupportedEncoding { .. } => {
                 "Unsupported media type or encoding".into()
             }
@@ -275,6 +286,17 @@ impl ApiError {
                 format!("no route {path}")
             }
             ApiError::MethodNotAllowed { allowed } => format!("allowed: {allowed}"),
+            ApiError::NotAcceptable { got, available } => {
+                hint = Some(format!(
+                    "send Accept: {} (or */*, or no Accept header: {})",
+                    available.join(" or "),
+                    available[0]
+                ));
+                format!(
+                    "Accept '{got}' matches none of the media types this route answers: {}",
+                    available.join(", ")
+                )
+            }
             ApiError::UnsupportedMediaType {
                 got,
                 accepted,

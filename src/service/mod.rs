@@ -1,6 +1,6 @@
 //! The HTTP service: a stateless, thin shell over the library (see `openapi/openapi.yaml`).
 //!
-//! One job per module: [`config`] (settings), [`app`] (state, router, middleware: request id,
+//! One job per module: [`config`] (settings), [`accept`] (content negotiation), [`app`] (state, router, middleware: request id,
 //! auth, metrics, access log; start/stop), [`routes`] (handlers), [`request`] and
 //! [`multipart`] (requests parsed into the library's domain types), [`error`] (the one error
 //! enum and its RFC 9457 problem mapping), [`pool`] (bounded worker pool, deadline, panic
@@ -10,6 +10,7 @@
 // library error inline keeps the mapping in one readable place.
 #![allow(clippy::result_large_err)]
 
+pub mod accept;
 pub mod app;
 pub mod config;
 pub mod error;

@@ -144,6 +144,9 @@ struct Common<'a> {
 /// The parts as text, read on the async side (no parsing of their contents yet).
 pub struct Parts {
     pub parts: BTreeMap<String, String>,
+    /// The parts' file names, where the client gave one (the HTML report names the model and
+    /// the trial by them, as the CLI names them by its files').
+    pub file_names: BTreeMap<String, String>,
 }
 
 fn bad(detail: impl Into<String>, part: Option<&str>) -> ApiError {
@@ -173,6 +176,7 @@ pub async fn read_parts(headers: &HeaderMap, body: axum::body::Bytes) -> Result<
     });
     let mut mp = multer::Multipart::new(stream, boundary);
     let mut parts = BTreeMap::new();
+    let mut file_names = BTreeMap::new();
     loop {
         let field = match mp.next_field().await {
             Ok(Some(f)) => f,
@@ -201,6 +205,9 @@ pub async fn read_parts(headers: &HeaderMap, body: axum::body::Bytes) -> Result<
                 });
             }
         }
+        if let Some(f) = field.file_name().filter(|f| !f.is_empty()) {
+            file_names.insert(name.clone(), f.to_string());
+        }
         let data = field
             .bytes()
             .await
@@ -212,7 +219,7 @@ pub async fn read_parts(headers: &HeaderMap, body: axum::body::Bytes) -> Result<
         })?;
         parts.insert(name, text);
     }
-    Ok(Parts { parts })
+    Ok(Parts { parts, file_names })
 }
 
 fn lib(e: Error) -> ApiError {

@@ -1,5 +1,6 @@
 //! The route handlers. Each reads its body (limited), hands every CPU-bound step (parsing the
-//! data, the analysis, serialising the result) to the worker pool, and answers JSON or a problem.
+//! data, the analysis, serialising the result) to the worker pool, and answers JSON (or, for
+//! the induced positions, the HTML report when Accept asks for it) or a problem.
 
 use std::sync::atomic::Ordering;
 use std::sync::Arc;
@@ -14,6 +15,8 @@ use serde_json::{json, Value};
 use crate::commands::analyze::analyze;
 use crate::commands::iaa::{problem_for_rows, report, run_problem_parallel, select_rows};
 use crate::commands::static_optimization::estimated_forces;
+use crate::report::html;
+use crate::service::accept::negotiate;
 use crate::service::app::AppState;
 use crate::service::error::{parse_json, ApiError, Location};
 use crate::service::models::{describe, summary};
@@ -153,6 +156,41 @@ pub fn run_positions(job: PositionsJob) -> Result<Value, ApiError> {
     Ok(with_computed_by(out.document, p))
 }
 
+/// What the HTML report names the model and the trial by: the multipart parts' file names
+/// (what the CLI names them by: its files' names), else how they were sent.
+pub struct ReportNames {
+    pub model: Option<String>,
+    pub trial: Option<String>,
+}
+
+/// The HTML report of a valid job: the analysis with its time series (Fig. 1 draws them,
+/// whatever `time_series` asked), drawn by `report::html` from the same document the CLI's
+/// `--report` draws (without `computed_by`, which the CLI's has not: the two are the same file).
+pub fn run_positions_report(
+    mut job: PositionsJob,
+    names: ReportNames,
+) -> Result<Vec<u8>, ApiError> {
+    job.args.time_series = true;
+    let p = &job.prepared;
+    let out = analyze(&p.inputs, p.forces.as_ref(), &job.overrides, &job.args).map_err(|e| {
+        let at = locate(&e, p.options_at);
+        ApiError::library(e, at)
+    })?;
+    let model = names.model.unwrap_or_else(|| match p.model_id.as_str() {
+        "inline" => "sent inline in the request".to_string(),
+        id => format!("registered model '{id}'"),
+    });
+    let trial = names
+        .trial
+        .unwrap_or_else(|| "kinematics sent in the request (no file name)".to_string());
+    let ctx = html::Context::for_model(&p.inputs.model, model, trial);
+    html::render(&out.document, &ctx)
+        .map(String::into_bytes)
+        .map_err(|e| ApiError::Internal {
+            detail: format!("the report could not be drawn: {e}"),
+        })
+}
+
 /// The induced acceleration analysis of a valid job.
 pub fn run_iaa(job: IaaJob) -> Result<Value, ApiError> {
     let p = &job.prepared;
@@ -179,15 +217,22 @@ pub fn run_iaa(job: IaaJob) -> Result<Value, ApiError> {
     Ok(with_computed_by(doc, p))
 }
 
+/// The media types of the analysis routes' answers, the default first.
+const POSITIONS_ANSWERS: &[&str] = &["application/json", "text/html"];
+const JSON_ONLY: &[&str] = &["application/json"];
+
 /// An analysis route: a JSON body (`from_json`) or `multipart/form-data` files (`from_parts`),
-/// parsed, run and serialised on the pool.
+/// parsed, run and serialised on the pool, answered in the media type negotiated from Accept
+/// among `answers` (none acceptable: 406, before anything is parsed).
 async fn analysis(
     state: Arc<AppState>,
     headers: HeaderMap,
     body: Body,
-    from_json: fn(&AppState, &[u8]) -> Result<Value, ApiError>,
-    from_parts: fn(&AppState, Parts) -> Result<Value, ApiError>,
+    answers: &'static [&'static str],
+    from_json: fn(&AppState, &[u8], &'static str) -> Result<Vec<u8>, ApiError>,
+    from_parts: fn(&AppState, Parts, &'static str) -> Result<Vec<u8>, ApiError>,
 ) -> Result<Response, ApiError> {
+    let answer = negotiate(&headers, answers);
     let media = media_type(&headers);
     let multipart = match media.as_str() {
         "application/json" => false,
@@ -201,6 +246,9 @@ async fn analysis(
         }
     };
     let bytes = read_body(&state, &headers, body).await?;
+    // Refused only once the body is read: a client still sending it when the answer comes
+    // would see a broken connection, not the 406.
+    let answer = answer?;
     let panic = test_panic(&state, &headers);
     enum Input {
         Json(Bytes),
@@ -216,14 +264,29 @@ async fn analysis(
         if panic {
             panic!("test panic");
         }
-        let doc = match input {
-            Input::Files(parts) => from_parts(&st, parts)?,
-            Input::Json(bytes) => from_json(&st, &bytes)?,
-        };
-        Ok(serde_json::to_vec(&doc).unwrap_or_default())
+        match input {
+            Input::Files(parts) => from_parts(&st, parts, answer),
+            Input::Json(bytes) => from_json(&st, &bytes, answer),
+        }
     })
     .await?;
-    Ok(json_bytes(StatusCode::OK, out))
+    let mut r = json_bytes(StatusCode::OK, out);
+    if answer == "text/html" {
+        r.headers_mut().insert(
+            header::CONTENT_TYPE,
+            HeaderValue::from_static("text/html; charset=utf-8"),
+        );
+    }
+    if answers.len() > 1 {
+        // the answer depends on Accept: caches must keep one per Accept
+        r.headers_mut()
+            .insert(header::VARY, HeaderValue::from_static("accept"));
+    }
+    Ok(r)
+}
+
+fn json_of(doc: Result<Value, ApiError>) -> Result<Vec<u8>, ApiError> {
+    doc.map(|d| serde_json::to_vec(&d).unwrap_or_default())
 }
 
 pub async fn induced_positions(
@@ -235,11 +298,34 @@ pub async fn induced_positions(
         state,
         headers,
         body,
-        |st, bytes| {
+        POSITIONS_ANSWERS,
+        |st, bytes, answer| {
             let req: PositionsRequest = parse_json(bytes)?;
-            run_positions(req.into_job(&st.registry, &st.limits())?)
+            let job = req.into_job(&st.registry, &st.limits())?;
+            if answer == "text/html" {
+                run_positions_report(
+                    job,
+                    ReportNames {
+                        model: None,
+                        trial: None,
+                    },
+                )
+            } else {
+                json_of(run_positions(job))
+            }
         },
-        |st, parts| run_positions(parts.into_positions_job(&st.registry, &st.limits())?),
+        |st, parts, answer| {
+            let names = ReportNames {
+                model: parts.file_names.get("model").cloned(),
+                trial: parts.file_names.get("kinematics").cloned(),
+            };
+            let job = parts.into_positions_job(&st.registry, &st.limits())?;
+            if answer == "text/html" {
+                run_positions_report(job, names)
+            } else {
+                json_of(run_positions(job))
+            }
+        },
     )
     .await
 }
@@ -253,11 +339,12 @@ pub async fn induced_accelerations(
         state,
         headers,
         body,
-        |st, bytes| {
+        JSON_ONLY,
+        |st, bytes, _| {
             let req: IaaRequest = parse_json(bytes)?;
-            run_iaa(req.into_job(&st.registry, &st.limits())?)
+            json_of(run_iaa(req.into_job(&st.registry, &st.limits())?))
         },
-        |st, parts| run_iaa(parts.into_iaa_job(&st.registry, &st.limits())?),
+        |st, parts, _| json_of(run_iaa(parts.into_iaa_job(&st.registry, &st.limits())?)),
     )
     .await
 }
@@ -267,8 +354,10 @@ pub async fn inspect_model(
     headers: HeaderMap,
     body: Body,
 ) -> Result<Response, ApiError> {
+    let answer = negotiate(&headers, JSON_ONLY);
     let media = media_type(&headers);
     let bytes = read_body(&state, &headers, body).await?;
+    answer?;
     let max = state.config.max_model_bytes;
     let out = on_pool(&state, move || {
         let (osim, act) = match media.as_str() {
