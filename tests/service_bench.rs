@@ -1,6 +1,7 @@
 //! End-to-end latency (p50/p99) and throughput of `POST /v1/induced-positions` for a 100-frame
-//! interval, on the built-in model and (when ../shared is present) on gait2354. Ignored by
-//! default; run with `tools/bench/service_load.sh` (release build, loopback only, bounded).
+//! interval, on the built-in model and (when ../shared is present) on gait2354, as JSON and as
+//! the HTML report (`Accept: text/html`). Ignored by default; run with
+//! `tools/bench/service_load.sh` (release build, loopback only, bounded).
 
 #[path = "common/mod.rs"]
 mod common;
@@ -22,6 +23,11 @@ const CLIENTS: usize = 2;
 
 /// `n_latency` sequential requests, then `2 * n_latency` from `CLIENTS` clients at once.
 fn bench(name: &str, url: &str, req: &serde_json::Value, n_latency: usize) {
+    bench_accepting(name, url, req, n_latency, "application/json")
+}
+
+/// The same, answered in `accept` (the HTML report: `text/html`).
+fn bench_accepting(name: &str, url: &str, req: &serde_json::Value, n_latency: usize, accept: &str) {
     let body = serde_json::to_vec(req).unwrap();
     let (n_throughput, clients) = (2 * n_latency, CLIENTS);
     // With GAITDECOMP_BENCH_BODIES=<dir>, the request bodies are written there instead (for
@@ -47,10 +53,15 @@ fn bench(name: &str, url: &str, req: &serde_json::Value, n_latency: usize) {
         let r = cl
             .post(url)
             .header("content-type", "application/json")
+            .header("accept", accept)
             .body(body.clone())
             .send()
             .unwrap();
         assert_eq!(r.status().as_u16(), 200);
+        assert!(r.headers()["content-type"]
+            .to_str()
+            .unwrap()
+            .starts_with(accept));
         r.bytes().unwrap().len()
     };
     let size = send(&cl);
@@ -128,6 +139,14 @@ fn service_latency_and_throughput() {
         &url,
         &swing,
         60,
+    );
+    // The HTML report (Accept: text/html): the analysis with its time series, drawn.
+    bench_accepting(
+        "built-in model swing fixture, 100 frames, HTML report (Accept: text/html)",
+        &url,
+        &swing,
+        60,
+        "text/html",
     );
     swing["time_series"] = json!(true);
     bench(
@@ -207,6 +226,13 @@ fn service_latency_and_throughput() {
         &req,
         30,
     );
+    bench_accepting(
+        &format!("gait2354, 100 frames ({t0:.3}-{t1:.3} s, CMC resampled), registered model, HTML report"),
+        &url,
+        &req,
+        30,
+        "text/html",
+    );
     // What most labs have: inverse kinematics (q only, degrees) and the ground reaction; the
     // speeds and accelerations derived from q, the muscle forces by static optimization, the
     // left swing found from the ground reaction.
@@ -235,6 +261,7 @@ fn service_latency_and_throughput() {
         &ik_req,
         30,
     );
+    bench_accepting("the same, HTML report", &url, &ik_req, 30, "text/html");
     ik_req["time_series"] = json!(true);
     bench("the same with time_series", &url, &ik_req, 30);
 }
