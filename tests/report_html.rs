@@ -131,7 +131,7 @@ fn printed_numbers(html: &str) -> Vec<(std::collections::BTreeMap<String, String
 /// Checks every printed number against the embedded document; returns how many, per figure.
 fn check_numbers(html: &str, doc: &Value) -> Vec<usize> {
     let mut per_figure = vec![0; 6];
-    for n in 1..=5 {
+    for (n, count) in per_figure.iter_mut().enumerate().skip(1) {
         let open = format!(r#"<figure id="fig{n}">"#);
         let i = html
             .find(&open)
@@ -143,7 +143,7 @@ fn check_numbers(html: &str, doc: &Value) -> Vec<usize> {
             "figure {n} has no svg"
         );
         assert!(fig.contains("<figcaption>"), "figure {n} has no caption");
-        per_figure[n] = printed_numbers(fig).len();
+        *count = printed_numbers(fig).len();
     }
     let all = printed_numbers(html);
     assert!(!all.is_empty(), "no printed numbers");

@@ -221,6 +221,11 @@ pub fn run_iaa(job: IaaJob) -> Result<Value, ApiError> {
 const POSITIONS_ANSWERS: &[&str] = &["application/json", "text/html"];
 const JSON_ONLY: &[&str] = &["application/json"];
 
+/// A route's job from a JSON body, answered in the negotiated media type (the answer's bytes).
+type FromJson = fn(&AppState, &[u8], &'static str) -> Result<Vec<u8>, ApiError>;
+/// The same from multipart parts.
+type FromParts = fn(&AppState, Parts, &'static str) -> Result<Vec<u8>, ApiError>;
+
 /// An analysis route: a JSON body (`from_json`) or `multipart/form-data` files (`from_parts`),
 /// parsed, run and serialised on the pool, answered in the media type negotiated from Accept
 /// among `answers` (none acceptable: 406, before anything is parsed).
@@ -229,8 +234,8 @@ async fn analysis(
     headers: HeaderMap,
     body: Body,
     answers: &'static [&'static str],
-    from_json: fn(&AppState, &[u8], &'static str) -> Result<Vec<u8>, ApiError>,
-    from_parts: fn(&AppState, Parts, &'static str) -> Result<Vec<u8>, ApiError>,
+    from_json: FromJson,
+    from_parts: FromParts,
 ) -> Result<Response, ApiError> {
     let answer = negotiate(&headers, answers);
     let media = media_type(&headers);

@@ -476,10 +476,11 @@ pub fn line_panel(
         vlo = vlo.min(p.1);
         vhi = vhi.max(p.1);
     }
-    if !(thi > tlo) {
+    // (NaN-safe: an empty or degenerate span is replaced)
+    if thi.partial_cmp(&tlo) != Some(std::cmp::Ordering::Greater) {
         (tlo, thi) = (0.0, 1.0);
     }
-    if !(vhi > vlo) {
+    if vhi.partial_cmp(&vlo) != Some(std::cmp::Ordering::Greater) {
         let c = if vlo.is_finite() { vlo } else { 0.0 };
         let d = (c.abs() * 0.1).max(1e-9);
         (vlo, vhi) = (c - d, c + d);
