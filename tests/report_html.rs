@@ -664,3 +664,35 @@ fn accept_is_negotiated() {
         assert_eq!(r.status().as_u16(), 200, "{path}");
     }
 }
+
+#[test]
+fn report_without_forces_says_what_is_missing() {
+    // no actuator forces: only the net-joint-moment decomposition; Figs. 2, 3 and 5 say in
+    // their place why they are missing, Figs. 1 and 4 are drawn from the joint moments
+    let path = tmp("no-forces.html");
+    let args: Vec<String> = fixture_args(&["--report", path.to_str().unwrap()])
+        .into_iter()
+        .scan(false, |skip, a| {
+            // drop "--forces <file>"
+            let keep = !*skip && a != "--forces";
+            *skip = a == "--forces";
+            Some((keep, a))
+        })
+        .filter(|(keep, _)| *keep)
+        .map(|(_, a)| a)
+        .collect();
+    assert!(!args.iter().any(|a| a.contains("Actuation_force")));
+    run_cli(&args);
+    let html = std::fs::read_to_string(&path).unwrap();
+    let per_figure = check_numbers(&html, &embedded(&html));
+    assert!(per_figure[1] >= 4 && per_figure[4] >= 4, "{per_figure:?}");
+    for n in [2, 3, 5] {
+        assert_eq!(per_figure[n], 0, "figure {n}");
+        let i = html.find(&format!(r#"<figure id="fig{n}">"#)).unwrap();
+        assert!(
+            html[i..].contains("the actuator forces were not given"),
+            "figure {n}"
+        );
+    }
+    assert!(html.contains("none given: only the decomposition by net joint moment"));
+}

@@ -200,6 +200,16 @@ pub fn ticks(lo: f64, hi: f64, n: usize) -> (Vec<f64>, usize) {
     (ticks, decimals)
 }
 
+/// A tick's label: "0" for zero (not "0.0000000"), the typographic minus.
+fn tick_label(t: f64, decimals: usize) -> String {
+    let s = fixed(t, decimals);
+    if s.chars().all(|c| c == '0' || c == '.') {
+        "0".into()
+    } else {
+        s.replacen('-', "\u{2212}", 1)
+    }
+}
+
 /// A range that holds every value and 0, widened where it is empty.
 fn range_with_zero(values: impl Iterator<Item = f64>) -> (f64, f64) {
     let (mut lo, mut hi) = (0.0f64, 0.0f64);
@@ -397,7 +407,7 @@ pub fn bar_panel(
             cy,
             colour::LIGHT_GREY,
             cy + 12.0,
-            esc(&fixed(*t, dec).replacen('-', "\u{2212}", 1))
+            esc(&tick_label(*t, dec))
         );
     }
     let zx = sx(0.0);
@@ -456,7 +466,8 @@ pub fn line_panel(
     y: f64,
     h: f64,
 ) -> (String, f64) {
-    let (x0, x1) = (70.0, WIDTH - 170.0);
+    // room left of the plot for tick labels of up to nine decimals
+    let (x0, x1) = (88.0, WIDTH - 170.0);
     let mut s = String::new();
     let _ = write!(
         s,
@@ -498,7 +509,7 @@ pub fn line_panel(
             colour::LIGHT_GREY,
             x0 - 5.0,
             yy + 4.0,
-            esc(&fixed(*t, ydec).replacen('-', "\u{2212}", 1))
+            esc(&tick_label(*t, ydec))
         );
     }
     let (xt, xdec) = ticks(tlo, thi, 6);
