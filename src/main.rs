@@ -547,12 +547,17 @@ fn main() -> ExitCode {
                     event_threshold,
                     event_hysteresis,
                     velocities,
-                    // the report always has Fig. 1, which draws the time series
-                    time_series: !no_time_series || report.is_some(),
+                    time_series: !no_time_series,
                     threads,
                     residual_threshold,
                 };
-                let (o, inputs) = analyze::run_keeping_inputs(&args)?;
+                // the report always has Fig. 1, which draws the reconstruction's series
+                let kept = match (no_time_series, report.is_some()) {
+                    (false, _) => analyze::SeriesKept::All,
+                    (true, true) => analyze::SeriesKept::Reconstruction,
+                    (true, false) => analyze::SeriesKept::None,
+                };
+                let (o, inputs) = analyze::run_keeping_inputs(&args, kept)?;
                 eprint!("{}", o.summary);
                 let mut doc = o.document;
                 if let Some(path) = &report {

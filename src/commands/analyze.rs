@@ -458,6 +458,7 @@ fn decomposition_json(
     groups: &[(String, Vec<String>)],
     focus: &[usize],
     args: &AnalyzeArgs,
+    kept: SeriesKept,
 ) -> Map<String, Value> {
     let m = &problem.model;
     let nq = m.n_coordinates();
@@ -547,10 +548,13 @@ fn decomposition_json(
         )
     };
     // (Large values are moved into their maps: `json!` would copy them.)
-    if args.time_series {
+    let all_series = kept == SeriesKept::All;
+    if kept != SeriesKept::None {
         let mut ts_contrib = Map::new();
-        for (c, name) in run.contributors.iter().enumerate() {
-            ts_contrib.insert(name.clone(), series(&ip.positions[c]));
+        if all_series {
+            for (c, name) in run.contributors.iter().enumerate() {
+                ts_contrib.insert(name.clone(), series(&ip.positions[c]));
+            }
         }
         let mut ts = Map::new();
         ts.insert(
@@ -560,7 +564,9 @@ fn decomposition_json(
         ts.insert("observed".into(), series(&ip.observed));
         ts.insert("sum".into(), series(&ip.sum));
         ts.insert("residual".into(), series(&ip.residual));
-        ts.insert("contributors".into(), Value::Object(ts_contrib));
+        if all_series {
+            ts.insert("contributors".into(), Value::Object(ts_contrib));
+        }
         ts.insert("layout".into(), json!("[frame][coordinate]"));
         doc.insert("time_series".into(), Value::Object(ts));
     }
@@ -569,12 +575,12 @@ fn decomposition_json(
         let mut ts = Map::new();
         for (c, name) in run.contributors.iter().enumerate() {
             at.insert(name.clone(), json!(row(ip.velocities[c].frame(last))));
-            if args.time_series {
+            if all_series {
                 ts.insert(name.clone(), series(&ip.velocities[c]));
             }
         }
         let mut v = json!({"units": "deg/s for rotational coordinates, m/s for translational", "at_t1": at});
-        if args.time_series {
+        if all_series {
             v["time_series"] = Value::Object(ts);
             v["layout"] = json!("[frame][coordinate]");
         }
@@ -661,20 +667,48 @@ pub struct AnalyzeOutput {
     pub warnings: Vec<String>,
 }
 
-/// Reads the files of `args` and runs the analysis.
-pub fn run(args: &AnalyzeArgs) -> Result<AnalyzeOutput, Error> {
-    run_keeping_inputs(args).map(|(out, _)| out)
+/// Which per-frame series a document holds (`time_series`, and the induced velocities').
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SeriesKept {
+    /// None: the values at t1 only (`--no-time-series`).
+    None,
+    /// Every contributor's series and the four of the reconstruction (`time_series`).
+    All,
+    /// Only the initial-velocity term, observed, sum and residual series: what the HTML
+    /// report draws (Fig. 1), without building the per-contributor series it does not (nearly
+    /// all of a document's size and of its time).
+    Reconstruction,
 }
 
-/// The same, and the inputs it read (the HTML report reads the model's name and conventions).
-pub fn run_keeping_inputs(args: &AnalyzeArgs) -> Result<(AnalyzeOutput, TrialInputs), Error> {
+impl SeriesKept {
+    /// What `args.time_series` asks for.
+    pub fn of(args: &AnalyzeArgs) -> SeriesKept {
+        if args.time_series {
+            SeriesKept::All
+        } else {
+            SeriesKept::None
+        }
+    }
+}
+
+/// Reads the files of `args` and runs the analysis.
+pub fn run(args: &AnalyzeArgs) -> Result<AnalyzeOutput, Error> {
+    run_keeping_inputs(args, SeriesKept::of(args)).map(|(out, _)| out)
+}
+
+/// The same with the series `kept` (not `args.time_series`), and the inputs it read (the HTML
+/// report reads the model's name and conventions).
+pub fn run_keeping_inputs(
+    args: &AnalyzeArgs,
+    kept: SeriesKept,
+) -> Result<(AnalyzeOutput, TrialInputs), Error> {
     let inputs = read_inputs(&args.iaa)?;
     let overrides = read_overrides(&args.groups)?;
     let forces = match &args.iaa.forces {
         Some(p) => Some(Storage::read(p)?),
         None => None,
     };
-    let out = analyze(&inputs, forces.as_ref(), &overrides, args)?;
+    let out = analyze_keeping(&inputs, forces.as_ref(), &overrides, args, kept)?;
     Ok((out, inputs))
 }
 
@@ -685,6 +719,17 @@ pub fn analyze(
     forces: Option<&Storage>,
     overrides: &GroupOverrides,
     args: &AnalyzeArgs,
+) -> Result<AnalyzeOutput, Error> {
+    analyze_keeping(inputs, forces, overrides, args, SeriesKept::of(args))
+}
+
+/// The same with the series `kept` (`args.time_series` is not read).
+pub fn analyze_keeping(
+    inputs: &TrialInputs,
+    forces: Option<&Storage>,
+    overrides: &GroupOverrides,
+    args: &AnalyzeArgs,
+    series: SeriesKept,
 ) -> Result<AnalyzeOutput, Error> {
     let chosen = choose_rows(inputs, args)?;
     if chosen.rows.len() < 2 {
@@ -809,7 +854,7 @@ pub fn analyze(
         } else {
             vec![]
         };
-        let mut part = decomposition_json(problem, run, ip, &groups, &focus, args);
+        let mut part = decomposition_json(problem, run, ip, &groups, &focus, args, series);
         for (k, v) in std::mem::take(&mut part) {
             doc.insert(k, v);
         }
@@ -903,7 +948,15 @@ pub fn analyze(
         jm_groups.push((moment(k), vec![moment(k)]));
     }
     jm_groups.retain(|g| !g.1.is_empty());
-    let jm_doc = decomposition_json(&jm_problem, &jm_run, &jm_ip, &jm_groups, &focus, args);
+    let jm_doc = decomposition_json(
+        &jm_problem,
+        &jm_run,
+        &jm_ip,
+        &jm_groups,
+        &focus,
+        args,
+        series,
+    );
     if actuator_part.is_none() {
         for k in ["method", "coordinates", "q0", "qdot0"] {
             doc.insert(k.into(), jm_doc[k].clone());

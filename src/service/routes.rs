@@ -12,7 +12,7 @@ use axum::http::{header, HeaderMap, HeaderValue, StatusCode};
 use axum::response::{IntoResponse, Response};
 use serde_json::{json, Value};
 
-use crate::commands::analyze::analyze;
+use crate::commands::analyze::{analyze, analyze_keeping, SeriesKept};
 use crate::commands::iaa::{problem_for_rows, report, run_problem_parallel, select_rows};
 use crate::commands::static_optimization::estimated_forces;
 use crate::report::html;
@@ -163,16 +163,19 @@ pub struct ReportNames {
     pub trial: Option<String>,
 }
 
-/// The HTML report of a valid job: the analysis with its time series (Fig. 1 draws them,
-/// whatever `time_series` asked), drawn by `report::html` from the same document the CLI's
+/// The HTML report of a valid job: the analysis with the reconstruction's series (Fig. 1 draws
+/// them, whatever `time_series` asked), drawn by `report::html` from the document the CLI's
 /// `--report` draws (without `computed_by`, which the CLI's has not: the two are the same file).
-pub fn run_positions_report(
-    mut job: PositionsJob,
-    names: ReportNames,
-) -> Result<Vec<u8>, ApiError> {
-    job.args.time_series = true;
+pub fn run_positions_report(job: PositionsJob, names: ReportNames) -> Result<Vec<u8>, ApiError> {
     let p = &job.prepared;
-    let out = analyze(&p.inputs, p.forces.as_ref(), &job.overrides, &job.args).map_err(|e| {
+    let out = analyze_keeping(
+        &p.inputs,
+        p.forces.as_ref(),
+        &job.overrides,
+        &job.args,
+        SeriesKept::Reconstruction,
+    )
+    .map_err(|e| {
         let at = locate(&e, p.options_at);
         ApiError::library(e, at)
     })?;

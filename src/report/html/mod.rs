@@ -118,8 +118,8 @@ impl std::fmt::Display for ReportError {
 impl std::error::Error for ReportError {}
 
 /// The document without the per-frame series (what `--no-time-series` and the service's
-/// default leave out): the report path always runs with them (Fig. 1 needs them) and gives the
-/// JSON back as it was asked for.
+/// default leave out): `analyze --no-time-series --report` runs with the reconstruction's
+/// series (Fig. 1 needs them) and gives the JSON back as it was asked for.
 pub fn without_time_series(doc: &mut Value) {
     let Value::Object(m) = doc else { return };
     m.shift_remove("time_series");
