@@ -94,6 +94,54 @@ fn bench_accepting(name: &str, url: &str, req: &serde_json::Value, n_latency: us
     );
 }
 
+/// The HTML report against the JSON answer of the same request, sent alternately `n` times
+/// each (so that both see the same load on a shared machine): each one's p50 and the median of
+/// the pairs' ratios.
+fn bench_report_vs_json(name: &str, url: &str, req: &serde_json::Value, n: usize) {
+    let body = serde_json::to_vec(req).unwrap();
+    let cl = client();
+    let send = |accept: &str| {
+        let t = Instant::now();
+        let r = cl
+            .post(url)
+            .header("content-type", "application/json")
+            .header("accept", accept)
+            .body(body.clone())
+            .send()
+            .unwrap();
+        assert_eq!(r.status().as_u16(), 200);
+        r.bytes().unwrap();
+        t.elapsed().as_secs_f64() * 1e3
+    };
+    send("application/json");
+    send("text/html");
+    let (mut json, mut html, mut ratio) = (Vec::new(), Vec::new(), Vec::new());
+    for i in 0..n {
+        // alternate which goes first
+        let (j, h) = if i % 2 == 0 {
+            let j = send("application/json");
+            (j, send("text/html"))
+        } else {
+            let h = send("text/html");
+            (send("application/json"), h)
+        };
+        json.push(j);
+        html.push(h);
+        ratio.push(h / j);
+    }
+    for v in [&mut json, &mut html, &mut ratio] {
+        v.sort_by(f64::total_cmp);
+    }
+    println!(
+        "{name}: JSON (values at t1) p50 {:.1} ms, HTML report p50 {:.1} ms; HTML/JSON: median of {n} pairs {:.2}× (interquartile {:.2}–{:.2}×)",
+        percentile(&json, 0.5),
+        percentile(&html, 0.5),
+        percentile(&ratio, 0.5),
+        percentile(&ratio, 0.25),
+        percentile(&ratio, 0.75)
+    );
+}
+
 /// A server as deployed (one worker per core), with room for the throughput run.
 fn bench_server(models_dir: Option<std::path::PathBuf>) -> gaitdecomp::service::Server {
     start(|c| {
@@ -140,7 +188,9 @@ fn service_latency_and_throughput() {
         &swing,
         60,
     );
-    // The HTML report (Accept: text/html): the analysis with its time series, drawn.
+    // The HTML report (Accept: text/html): the analysis with the reconstruction's series,
+    // drawn; against the JSON answer, interleaved.
+    bench_report_vs_json("built-in model swing fixture, 100 frames", &url, &swing, 60);
     bench_accepting(
         "built-in model swing fixture, 100 frames, HTML report (Accept: text/html)",
         &url,
@@ -226,6 +276,12 @@ fn service_latency_and_throughput() {
         &req,
         30,
     );
+    bench_report_vs_json(
+        &format!("gait2354, 100 frames ({t0:.3}-{t1:.3} s, CMC resampled), registered model"),
+        &url,
+        &req,
+        40,
+    );
     bench_accepting(
         &format!("gait2354, 100 frames ({t0:.3}-{t1:.3} s, CMC resampled), registered model, HTML report"),
         &url,
@@ -262,6 +318,7 @@ fn service_latency_and_throughput() {
         30,
     );
     bench_accepting("the same, HTML report", &url, &ik_req, 30, "text/html");
+    bench_report_vs_json("the same (IK + GRF only)", &url, &ik_req, 30);
     ik_req["time_series"] = json!(true);
     bench("the same with time_series", &url, &ik_req, 30);
 }
