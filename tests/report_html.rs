@@ -696,3 +696,90 @@ fn report_without_forces_says_what_is_missing() {
     }
     assert!(html.contains("none given: only the decomposition by net joint moment"));
 }
+
+#[test]
+fn rajagopal_report_names_flexion_by_its_own_sign() {
+    let Some(shared) = common::shared_dir() else {
+        return;
+    };
+    // knee flexion is positive knee_angle_r in Rajagopal2016 (negative in gait2354)
+    let t = shared.join("opensim/trials/rajagopal2016_walk");
+    let f = |n: &str| t.join(n).to_str().unwrap().to_string();
+    let path = tmp("rajagopal.html");
+    let args: Vec<String> = [
+        "analyze",
+        "--model",
+        shared
+            .join("opensim/models/Rajagopal2016.osim")
+            .to_str()
+            .unwrap(),
+        "--kinematics",
+        &f("rajagopal2016_walk_Kinematics_q.sto"),
+        "--speeds",
+        &f("rajagopal2016_walk_Kinematics_u.sto"),
+        "--accelerations",
+        &f("rajagopal2016_walk_Kinematics_dudt.sto"),
+        "--forces",
+        &f("rajagopal2016_walk_Actuation_force.sto"),
+        "--external-loads",
+        &f("grf_walk.xml"),
+        "--side",
+        "r",
+        "--events",
+        "toe-off,peak-knee-flexion",
+        "--no-time-series",
+        "--report",
+        path.to_str().unwrap(),
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    run_cli(&args);
+    let html = std::fs::read_to_string(&path).unwrap();
+    assert!(html.contains("in this model knee flexion is positive knee_angle_r"));
+    assert!(html.contains("← extension (negative knee_angle_r)"));
+    assert!(html.contains("flexion (positive knee_angle_r) →"));
+    assert!(html.contains("↑ flexion (positive)   ↓ extension (negative)"));
+    assert!(!html.contains("← flexion (negative knee_angle_r)"));
+    check_numbers(&html, &embedded(&html));
+}
+
+#[test]
+fn hostile_text_stays_text_and_bad_documents_are_errors() {
+    use gaitdecomp::report::html;
+    let (stdout, _) = run_cli(&fixture_args(&["--no-time-series"]));
+    let mut doc: Value = serde_json::from_slice(&stdout).unwrap();
+    let hostile = "</script><script>alert(1)</script><!-- & \"quoted\" <b>bold</b>";
+    doc["warnings"] = serde_json::json!([hostile]);
+    // a non-finite ratio is null in JSON: printed as n/a, not a panic
+    doc["grouped_at_t1"]["knee_angle_r"]["gravity"] = Value::Null;
+    let model = gaitdecomp::model::parse_osim(&std::fs::read_to_string(MODEL).unwrap()).unwrap();
+    let ctx = html::Context::for_model(&model, "<model>.osim", "trial </script>");
+    let out = html::render(&doc, &ctx).unwrap();
+    assert_eq!(out.matches("<script").count(), 1, "one script element");
+    assert_eq!(out.matches("</script>").count(), 1, "closed once");
+    assert!(out.contains("&lt;/script&gt;&lt;script&gt;alert(1)"));
+    assert!(out.contains("trial &lt;/script&gt;"));
+    assert_eq!(
+        embedded(&out)["warnings"][0],
+        hostile,
+        "the embedded text is the text"
+    );
+    // Fig. 1 without series says so in its place
+    assert!(out.contains("The result has no time series"));
+    // documents that are not induced-positions results: an error, not a panic
+    for bad in [
+        serde_json::json!({}),
+        serde_json::json!([1, 2]),
+        serde_json::json!({"reconstruction_check": {"valid": "yes"}}),
+    ] {
+        assert!(html::render(&bad, &ctx).is_err(), "{bad}");
+    }
+    // a document with its lists cut short renders (the figures say what is missing)
+    let mut short = doc.clone();
+    short["coordinates"] = serde_json::json!(["knee_angle_r"]);
+    short["q0"] = serde_json::json!([]);
+    short["per_unit_force_at_t1"]["muscles"] = serde_json::json!({});
+    short["muscle_joints_spanned"] = serde_json::json!({});
+    assert!(html::render(&short, &ctx).is_ok());
+}
