@@ -639,8 +639,13 @@ pub fn fig5(v: &ResultView, f: &Focus) -> Figure {
     Figure {
         svg: svg::svg("fig5-svg", "induced positions per unit force", &a, h),
         caption: format!(
-            "What each muscle does to {} per unit of force (Eq. 11 of the paper: its contribution at t1 divided by its mean force over the interval, shown per 100 N): its potential, independent of how hard it worked. The {shown} largest in magnitude; muscles whose mean force is below {MIN_MEAN_FORCE_N} N ({left_out}) are left out, their ratio being dominated by noise.",
-            f.coordinate
+            "What each muscle does to {} per unit of force (Eq. 11 of the paper: its contribution at t1 divided by its mean force over the interval, shown per 100 N): its potential, independent of how hard it worked. The {shown} largest in magnitude.{}",
+            f.coordinate,
+            if left_out > 0 {
+                format!(" Left out: {left_out} muscle(s) whose mean force is below {MIN_MEAN_FORCE_N} N (their ratio is dominated by noise) or not finite.")
+            } else {
+                String::new()
+            }
         ),
     }
 }

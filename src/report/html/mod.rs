@@ -411,10 +411,13 @@ fn header_table(v: &ResultView, ctx: &Context) -> String {
     rows.push((
         "Interval",
         format!(
-            "{t0:.3}–{t1:.3} s ({:.0} ms, {} frames, every {} kinematics row(s)). {how}",
+            "{t0:.3}–{t1:.3} s ({:.0} ms, {} frames: {}). {how}",
             (t1 - t0) * 1e3,
             v.processing.frames,
-            v.processing.frame_stride_rows
+            match v.processing.frame_stride_rows {
+                0 | 1 => "every kinematics row".to_string(),
+                n => format!("one kinematics row in {n} (stride)"),
+            }
         ),
     ));
     rows.push(("Contact model", esc(&v.processing.contact)));
