@@ -346,7 +346,7 @@ pub fn fig2(v: &ResultView, f: &Focus) -> Figure {
     Figure {
         svg: svg::svg("fig2-svg", "contributions at t1 by group", &format!("{a}{b}"), h1 + 8.0 + h2),
         caption: format!(
-            "Contributions to the change of {} from t0 to t1 (deg). Above: the terms of the sum — initial velocity (what the joint's speed at t0 alone would have done), gravity, velocity-dependent forces, all muscles, reserves — then the muscles' part by limb, swing ({}, blue) and stance ({}, vermillion), and trunk (green); the residual is observed − sum of all terms. Below: each anatomical group of either limb. Bars to the left are {neg}, to the right {pos}.",
+            "Contributions to the change of {} from t0 to t1 (deg). Above: the terms of the sum — initial velocity (what the joint's speed at t0 alone would have done), gravity, velocity-dependent forces, all muscles, reserves — then the muscles' part by limb, swing ({}, blue) and stance ({}, vermillion), and trunk (green); the residual is observed − sum of all terms. Below: each anatomical group of either limb. Bars to the left are {neg}, to the right {pos}. Large contributions of opposite sign (often the stance limb's, whose muscles act on the knee through the foot's contact with the ground) are each what that group's force did, but only their sum is what happened.",
             f.coordinate, f.swing, f.stance
         ),
     }
