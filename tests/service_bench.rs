@@ -1,6 +1,7 @@
 //! End-to-end latency (p50/p99) and throughput of `POST /v1/induced-positions` for a 100-frame
-//! interval, on the built-in model and (when ../shared is present) on gait2354. Ignored by
-//! default; run with `tools/bench/service_load.sh` (release build, loopback only, bounded).
+//! interval, on the built-in model and (when ../shared is present) on gait2354, as JSON and as
+//! the HTML report (`Accept: text/html`). Ignored by default; run with
+//! `tools/bench/service_load.sh` (release build, loopback only, bounded).
 
 #[path = "common/mod.rs"]
 mod common;
@@ -22,6 +23,11 @@ const CLIENTS: usize = 2;
 
 /// `n_latency` sequential requests, then `2 * n_latency` from `CLIENTS` clients at once.
 fn bench(name: &str, url: &str, req: &serde_json::Value, n_latency: usize) {
+    bench_accepting(name, url, req, n_latency, "application/json")
+}
+
+/// The same, answered in `accept` (the HTML report: `text/html`).
+fn bench_accepting(name: &str, url: &str, req: &serde_json::Value, n_latency: usize, accept: &str) {
     let body = serde_json::to_vec(req).unwrap();
     let (n_throughput, clients) = (2 * n_latency, CLIENTS);
     // With GAITDECOMP_BENCH_BODIES=<dir>, the request bodies are written there instead (for
@@ -47,10 +53,15 @@ fn bench(name: &str, url: &str, req: &serde_json::Value, n_latency: usize) {
         let r = cl
             .post(url)
             .header("content-type", "application/json")
+            .header("accept", accept)
             .body(body.clone())
             .send()
             .unwrap();
         assert_eq!(r.status().as_u16(), 200);
+        assert!(r.headers()["content-type"]
+            .to_str()
+            .unwrap()
+            .starts_with(accept));
         r.bytes().unwrap().len()
     };
     let size = send(&cl);
@@ -80,6 +91,54 @@ fn bench(name: &str, url: &str, req: &serde_json::Value, n_latency: usize) {
         size / 1024,
         percentile(&lat, 0.5),
         percentile(&lat, 0.99)
+    );
+}
+
+/// The HTML report against the JSON answer of the same request, sent alternately `n` times
+/// each (so that both see the same load on a shared machine): each one's p50 and the median of
+/// the pairs' ratios.
+fn bench_report_vs_json(name: &str, url: &str, req: &serde_json::Value, n: usize) {
+    let body = serde_json::to_vec(req).unwrap();
+    let cl = client();
+    let send = |accept: &str| {
+        let t = Instant::now();
+        let r = cl
+            .post(url)
+            .header("content-type", "application/json")
+            .header("accept", accept)
+            .body(body.clone())
+            .send()
+            .unwrap();
+        assert_eq!(r.status().as_u16(), 200);
+        r.bytes().unwrap();
+        t.elapsed().as_secs_f64() * 1e3
+    };
+    send("application/json");
+    send("text/html");
+    let (mut json, mut html, mut ratio) = (Vec::new(), Vec::new(), Vec::new());
+    for i in 0..n {
+        // alternate which goes first
+        let (j, h) = if i % 2 == 0 {
+            let j = send("application/json");
+            (j, send("text/html"))
+        } else {
+            let h = send("text/html");
+            (send("application/json"), h)
+        };
+        json.push(j);
+        html.push(h);
+        ratio.push(h / j);
+    }
+    for v in [&mut json, &mut html, &mut ratio] {
+        v.sort_by(f64::total_cmp);
+    }
+    println!(
+        "{name}: JSON (values at t1) p50 {:.1} ms, HTML report p50 {:.1} ms; HTML/JSON: median of {n} pairs {:.2}× (interquartile {:.2}–{:.2}×)",
+        percentile(&json, 0.5),
+        percentile(&html, 0.5),
+        percentile(&ratio, 0.5),
+        percentile(&ratio, 0.25),
+        percentile(&ratio, 0.75)
     );
 }
 
@@ -128,6 +187,16 @@ fn service_latency_and_throughput() {
         &url,
         &swing,
         60,
+    );
+    // The HTML report (Accept: text/html): the analysis with the reconstruction's series,
+    // drawn; against the JSON answer, interleaved.
+    bench_report_vs_json("built-in model swing fixture, 100 frames", &url, &swing, 60);
+    bench_accepting(
+        "built-in model swing fixture, 100 frames, HTML report (Accept: text/html)",
+        &url,
+        &swing,
+        60,
+        "text/html",
     );
     swing["time_series"] = json!(true);
     bench(
@@ -207,6 +276,19 @@ fn service_latency_and_throughput() {
         &req,
         30,
     );
+    bench_report_vs_json(
+        &format!("gait2354, 100 frames ({t0:.3}-{t1:.3} s, CMC resampled), registered model"),
+        &url,
+        &req,
+        40,
+    );
+    bench_accepting(
+        &format!("gait2354, 100 frames ({t0:.3}-{t1:.3} s, CMC resampled), registered model, HTML report"),
+        &url,
+        &req,
+        30,
+        "text/html",
+    );
     // What most labs have: inverse kinematics (q only, degrees) and the ground reaction; the
     // speeds and accelerations derived from q, the muscle forces by static optimization, the
     // left swing found from the ground reaction.
@@ -235,6 +317,8 @@ fn service_latency_and_throughput() {
         &ik_req,
         30,
     );
+    bench_accepting("the same, HTML report", &url, &ik_req, 30, "text/html");
+    bench_report_vs_json("the same (IK + GRF only)", &url, &ik_req, 30);
     ik_req["time_series"] = json!(true);
     bench("the same with time_series", &url, &ik_req, 30);
 }
