@@ -1,6 +1,6 @@
 //! The `gaitdecomp` command line: a thin shell over the library.
 
-use std::io::Write;
+use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -16,6 +16,7 @@ use gaitdecomp::commands::evaluate::{self, EvaluateArgs};
 use gaitdecomp::commands::iaa::{self, IaaArgs};
 use gaitdecomp::commands::static_optimization::{self, StaticOptimizationArgs};
 use gaitdecomp::io::storage::AngleUnit;
+use gaitdecomp::report::json::{self, Layout};
 
 #[derive(Parser)]
 #[command(
@@ -26,6 +27,40 @@ use gaitdecomp::io::storage::AngleUnit;
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// Write the JSON document indented, one value per line (the default when stdout is a terminal)
+    #[arg(long, global = true, conflicts_with = "compact")]
+    pretty: bool,
+    /// Write the JSON document on one line, without whitespace (the default when stdout is a file or a pipe)
+    #[arg(long, global = true)]
+    compact: bool,
+}
+
+/// A command's JSON document: typed (the analyses' documents, written straight from the
+/// results) or a `Value` (the small ones).
+enum Document {
+    Value(serde_json::Value),
+    Iaa(iaa::IaaOutput),
+    Evaluate(evaluate::EvaluateOutput),
+}
+
+/// Writes a command's document to stdout (buffered, locked once). An analysis' document is
+/// ~100 kB a frame: written pretty to a file, most of its bytes and time are indentation.
+fn write_document(doc: &Document, layout: Layout) -> Result<(), String> {
+    let out = std::io::stdout().lock();
+    let written = match doc {
+        Document::Value(v) => json::write_document(v, out, layout),
+        Document::Iaa(o) => {
+            let d = o.document().map_err(|e| format!("error: {e}"))?;
+            json::write_document(&d, out, layout)
+        }
+        Document::Evaluate(e) => json::write_document(e, out, layout),
+    };
+    // A full disk or a closed file: the document is incomplete, so say so; a reader that
+    // stopped reading (`| head`) has what it wanted, as before: exit status 1, no message.
+    written.map_err(|e| match e.kind() {
+        std::io::ErrorKind::BrokenPipe => String::new(),
+        _ => format!("error: writing the document to stdout: {e}"),
+    })
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -433,7 +468,14 @@ fn serve(f: ServeFlags) -> ExitCode {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    let result = match cli.command {
+    let layout = if cli.pretty {
+        Layout::Pretty
+    } else if cli.compact || !std::io::stdout().is_terminal() {
+        Layout::Compact
+    } else {
+        Layout::Pretty
+    };
+    let result: Result<(Document, Vec<String>), gaitdecomp::Error> = match cli.command {
         Command::Serve(flags) => return serve(flags),
         Command::Evaluate {
             model,
@@ -451,8 +493,11 @@ fn main() -> ExitCode {
             actuators,
             times,
             angles: angle_unit(angles),
-        }),
-        Command::Iaa { iaa, threads } => iaa::run(&iaa.into_args(), threads),
+        })
+        .map(|(d, w)| (Document::Evaluate(d), w)),
+        Command::Iaa { iaa, threads } => {
+            iaa::run(&iaa.into_args(), threads).map(|(o, w)| (Document::Iaa(o), w))
+        }
         Command::Analyze {
             iaa,
             side,
@@ -520,7 +565,7 @@ fn main() -> ExitCode {
                 })
                 .map(|o| {
                     eprint!("{}", o.summary);
-                    (o.document, o.warnings)
+                    (Document::Value(o.document), o.warnings)
                 })
             })
         }
@@ -551,14 +596,18 @@ fn main() -> ExitCode {
             times,
             angles: angle_unit(angles),
             sto,
-        }),
-        Command::MakeFixture { out, force } => make_fixture(&out, force),
+        })
+        .map(|(d, w)| (Document::Value(d), w)),
+        Command::MakeFixture { out, force } => {
+            make_fixture(&out, force).map(|(d, w)| (Document::Value(d), w))
+        }
         Command::BenchIaa {
             iaa,
             threads,
             seconds,
             repetitions,
-        } => bench::run_iaa(&iaa.into_args(), threads, seconds, repetitions).map(|v| (v, vec![])),
+        } => bench::run_iaa(&iaa.into_args(), threads, seconds, repetitions)
+            .map(|v| (Document::Value(v), vec![])),
         Command::Bench {
             model,
             kinematics,
@@ -572,21 +621,22 @@ fn main() -> ExitCode {
             seconds,
             repetitions,
         })
-        .map(|v| (v, vec![])),
+        .map(|v| (Document::Value(v), vec![])),
     };
     match result {
         Ok((doc, warnings)) => {
             for w in warnings {
                 eprintln!("warning: {w}");
             }
-            let mut out = std::io::stdout().lock();
-            if serde_json::to_writer_pretty(&mut out, &doc)
-                .and_then(|_| writeln!(out).map_err(serde_json::Error::io))
-                .is_err()
-            {
-                return ExitCode::from(1);
+            match write_document(&doc, layout) {
+                Ok(()) => ExitCode::SUCCESS,
+                Err(message) => {
+                    if !message.is_empty() {
+                        eprintln!("{message}");
+                    }
+                    ExitCode::from(1)
+                }
             }
-            ExitCode::SUCCESS
         }
         Err(e) => {
             eprintln!("error: {e}");

@@ -30,6 +30,7 @@ fn check_trial(shared: &Path, trial: &str, model: &str, prefix: &str) {
         angles: None,
     };
     let (ours, _) = run(&args).unwrap();
+    let ours = serde_json::to_value(&ours).unwrap();
     assert_eq!(
         ours["coordinates"].as_array().unwrap().len(),
         reference["coordinates"].as_array().unwrap().len()

@@ -429,6 +429,7 @@ fn moco_walk_runs_through_iaa() {
     let result = run(&args, 1);
     std::fs::remove_dir_all(&dir).ok();
     let (out, _warnings) = result.unwrap();
+    let out = serde_json::to_value(out.document().unwrap()).unwrap();
     // The same frames with the model's own GeometryPaths (wrapping, unscaled): the paths were
     // fitted to another (scaled, modified) model, so only the direction of each muscle's
     // induced accelerations is compared.
@@ -437,6 +438,7 @@ fn moco_walk_runs_through_iaa() {
         ..args.clone()
     };
     let (reference, _) = run(&geometry, 1).unwrap();
+    let reference = serde_json::to_value(reference.document().unwrap()).unwrap();
     let contributors: Vec<&str> = out["contributors"]
         .as_array()
         .unwrap()
@@ -760,6 +762,7 @@ fn evaluate_reports_function_based_moment_arms_as_opensim() {
         angles: Some(AngleUnit::Radians),
     })
     .unwrap();
+    let doc = serde_json::to_value(&doc).unwrap();
     let _ = std::fs::remove_file(&file);
     let mut worst: f64 = 0.0;
     for (frame, state) in doc["frames"].as_array().unwrap().iter().zip(states) {

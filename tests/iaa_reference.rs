@@ -9,6 +9,11 @@ use gaitdecomp::analysis::ContactModel;
 use gaitdecomp::commands::iaa::{run, IaaArgs};
 use serde_json::Value;
 
+/// The document as a `Value`, to index by name.
+fn document_value(o: &gaitdecomp::commands::iaa::IaaOutput) -> Value {
+    serde_json::to_value(o.document().unwrap()).unwrap()
+}
+
 fn floats(v: &Value) -> Vec<f64> {
     v.as_array()
         .unwrap()
@@ -81,6 +86,7 @@ fn check(shared: &Path, t: &Trial, joint_moments: bool) {
     let rf = r["frames"].as_array().unwrap();
     let times = rf.iter().map(|f| f["time_s"].as_f64().unwrap()).collect();
     let (o, _) = run(&args(shared, t, joint_moments, times), 2).unwrap();
+    let o = document_value(&o);
     assert_eq!(o["contributors"], r["contributors"]);
     let of = o["frames"].as_array().unwrap();
     assert_eq!(of.len(), rf.len());
@@ -241,6 +247,7 @@ fn rajagopal2016_contributors_satisfy_couplers_and_locks() {
         2,
     )
     .unwrap();
+    let o = document_value(&o);
     let names: Vec<String> = o["coordinates"]
         .as_array()
         .unwrap()

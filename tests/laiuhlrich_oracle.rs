@@ -68,6 +68,7 @@ fn laiuhlrich2022_matches_opensim_oracle() {
         angles: None,
     };
     let (ours, _) = run(&args).unwrap();
+    let ours = serde_json::to_value(&ours).unwrap();
     assert_eq!(ours["angle_unit_of_files"]["unit"], "degrees");
 
     // Model header.

@@ -2,12 +2,16 @@
 
 use std::path::{Path, PathBuf};
 
-use serde_json::{json, Map, Value};
+use serde::ser::{SerializeMap, Serializer};
+use serde::Serialize;
 
 use crate::error::{Error, InputError};
 use crate::io::storage::{AngleUnit, Storage};
 use crate::model::Model;
-use crate::report::primitives::{Evaluator, FrameInput};
+use crate::report::json::{Pairs, Seq};
+use crate::report::primitives::{
+    Evaluator, FrameInput, FramePrimitives, FrameView, Header, Names, Tag,
+};
 use crate::trial::Kinematics;
 
 /// Inputs of `evaluate`.
@@ -43,7 +47,75 @@ pub fn load_model(path: &Path, actuators: Option<&Path>) -> Result<Model, Error>
     Ok(m)
 }
 
-pub fn run(args: &EvaluateArgs) -> Result<(Value, Vec<String>), Error> {
+/// The `evaluate` document: the model, its primitives at the chosen rows, and where they came
+/// from (serialize it).
+pub struct EvaluateOutput {
+    model: Model,
+    model_file: String,
+    /// ("q" | "u" | "udot", file)
+    kinematics_files: Vec<(&'static str, String)>,
+    angle_unit: &'static str,
+    angle_unit_decided_by: String,
+    frames: Vec<FramePrimitives>,
+    warnings: Vec<String>,
+}
+
+#[derive(Serialize)]
+struct Generator {
+    software: &'static str,
+    version: &'static str,
+    command: &'static str,
+}
+
+#[derive(Serialize)]
+struct AngleUnitOfFiles<'a> {
+    unit: &'a str,
+    decided_by: &'a str,
+}
+
+impl Serialize for EvaluateOutput {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let m = &self.model;
+        let header = Header(m);
+        let names = Names::new(m);
+        let mut doc = s.serialize_map(None)?;
+        doc.serialize_entry(
+            "generator",
+            &Generator {
+                software: "gaitdecomp",
+                version: env!("CARGO_PKG_VERSION"),
+                command: "evaluate",
+            },
+        )?;
+        doc.serialize_entry("model_file", &self.model_file)?;
+        doc.serialize_entry("model_name", header.model_name())?;
+        doc.serialize_entry("kinematics_files", &Pairs(&self.kinematics_files))?;
+        doc.serialize_entry(
+            "angle_unit_of_files",
+            &AngleUnitOfFiles {
+                unit: self.angle_unit,
+                decided_by: &self.angle_unit_decided_by,
+            },
+        )?;
+        header.write_entries(&mut doc)?;
+        doc.serialize_entry(
+            "frames",
+            &Seq {
+                len: self.frames.len(),
+                item: |i: usize| FrameView {
+                    model: m,
+                    names: &names,
+                    frame: &self.frames[i],
+                },
+            },
+        )?;
+        doc.serialize_entry("warnings", &self.warnings)?;
+        doc.end()
+    }
+}
+
+/// Reads the files, evaluates the rows and returns the document with its warnings.
+pub fn run(args: &EvaluateArgs) -> Result<(EvaluateOutput, Vec<String>), Error> {
     let m = load_model(&args.model, args.actuators.as_deref())?;
     let q = Storage::read(&args.kinematics)?;
     let u = args.speeds.as_deref().map(Storage::read).transpose()?;
@@ -60,40 +132,18 @@ pub fn run(args: &EvaluateArgs) -> Result<(Value, Vec<String>), Error> {
     };
 
     let mut ev = Evaluator::new(&m);
-    let mut doc = Map::new();
-    doc.insert(
-        "generator".into(),
-        json!({"software": "gaitdecomp", "version": env!("CARGO_PKG_VERSION"), "command": "evaluate"}),
-    );
-    doc.insert("model_file".into(), json!(args.model.display().to_string()));
-    let header = ev.header();
-    doc.insert("model_name".into(), header["model_name"].clone());
-    let mut kf = Map::new();
-    kf.insert("q".into(), json!(args.kinematics.display().to_string()));
-    if let Some(p) = &args.speeds {
-        kf.insert("u".into(), json!(p.display().to_string()));
-    }
-    if let Some(p) = &args.accelerations {
-        kf.insert("udot".into(), json!(p.display().to_string()));
-    }
-    doc.insert("kinematics_files".into(), Value::Object(kf));
-    doc.insert(
-        "angle_unit_of_files".into(),
-        json!({"unit": kin.angle_unit.unit.as_str(), "decided_by": format!("{:?}", kin.angle_unit.source).to_lowercase()}),
-    );
-    for (k, v) in header {
-        if k != "model_name" {
-            doc.insert(k, v);
-        }
-    }
-    let frames: Vec<Value> = rows
+    let frames: Vec<FramePrimitives> = rows
         .iter()
         .enumerate()
         .map(|(i, &r)| {
             let tags = if args.times.is_empty() {
                 vec![]
             } else {
-                vec![json!({"tag": "requested", "requested_time_s": args.times[i], "frame_minus_requested_s": kin.time[r] - args.times[i]})]
+                vec![Tag {
+                    tag: "requested",
+                    requested_time_s: args.times[i],
+                    frame_minus_requested_s: kin.time[r] - args.times[i],
+                }]
             };
             ev.frame(&FrameInput {
                 kinematics_row: r,
@@ -105,9 +155,25 @@ pub fn run(args: &EvaluateArgs) -> Result<(Value, Vec<String>), Error> {
             })
         })
         .collect();
-    doc.insert("frames".into(), Value::Array(frames));
+    let mut kinematics_files = vec![("q", args.kinematics.display().to_string())];
+    if let Some(p) = &args.speeds {
+        kinematics_files.push(("u", p.display().to_string()));
+    }
+    if let Some(p) = &args.accelerations {
+        kinematics_files.push(("udot", p.display().to_string()));
+    }
     let mut warnings = m.warnings.clone();
     warnings.extend(kin.warnings.iter().cloned());
-    doc.insert("warnings".into(), json!(warnings));
-    Ok((Value::Object(doc), warnings))
+    Ok((
+        EvaluateOutput {
+            model_file: args.model.display().to_string(),
+            kinematics_files,
+            angle_unit: kin.angle_unit.unit.as_str(),
+            angle_unit_decided_by: format!("{:?}", kin.angle_unit.source).to_lowercase(),
+            frames,
+            warnings: warnings.clone(),
+            model: m,
+        },
+        warnings,
+    ))
 }

@@ -4,8 +4,8 @@
 use std::path::PathBuf;
 use std::sync::Arc;
 
-use nalgebra::{DVector, Vector3};
-use serde_json::{json, Map, Value};
+use nalgebra::DVector;
+use serde_json::Value;
 
 use crate::analysis::generalized_forces::external_load_force;
 use crate::analysis::{
@@ -17,6 +17,7 @@ use crate::error::{Error, InputError};
 use crate::io::external_loads::ExternalLoads;
 use crate::io::storage::{AngleUnit, Storage};
 use crate::model::{Force, ForceElement, Model};
+pub use crate::report::iaa::IaaDocument;
 use crate::trial::{ActuatorForces, AppliedLoad, Kinematics, LoadLayout, LoadSplines};
 
 /// Inputs of `iaa` as files.
@@ -853,245 +854,32 @@ pub fn run_problems_parallel(
     Ok((collect_run(pa, n), collect_run(pb, n)))
 }
 
-fn constraint_name(body: &str) -> String {
-    if body.ends_with("_r") {
-        "right_foot_contact".into()
-    } else if body.ends_with("_l") {
-        "left_foot_contact".into()
-    } else {
-        format!("{body}_contact")
+/// A run with what its document needs: serialize [`IaaOutput::document`].
+pub struct IaaOutput {
+    pub problem: IaaProblem,
+    pub run: IaaRun,
+    /// The `forces` block, when the forces were estimated by static optimization.
+    pub forces: Option<Value>,
+}
+
+impl IaaOutput {
+    /// The `iaa` document (layout of the OpenSim reference `iaa.json`).
+    pub fn document(&self) -> Result<IaaDocument<'_>, Error> {
+        IaaDocument::new(&self.problem, &self.run, self.forces.as_ref())
     }
 }
 
-fn actuator_kind(f: &ForceElement, joint_moments: bool) -> &'static str {
-    match f.force {
-        Force::CoordinateActuator { .. } if joint_moments => "joint_moment",
-        _ => f.actuator_kind().unwrap_or("passive"),
-    }
-}
-
-/// The JSON report of a run (layout of the OpenSim reference `iaa.json`).
-pub fn report(problem: &IaaProblem, run: &IaaRun) -> Value {
-    let m = &problem.model;
-    let k = &problem.kinematics;
-    let n = m.n_coordinates();
-    let body_name = |b: usize| m.bodies[b].name.clone();
-    let mut doc = Map::new();
-    doc.insert("generator".into(), json!({"software": "gaitdecomp", "version": env!("CARGO_PKG_VERSION"), "analysis": "induced accelerations"}));
-    doc.insert(
-        "variant".into(),
-        json!(if problem.joint_moments {
-            "joint_moments"
-        } else {
-            "pathactuator"
-        }),
-    );
-    let s = &problem.settings;
-    let times: Vec<f64> = problem.rows.iter().map(|&r| k.time[r]).collect();
-    doc.insert(
-        "settings".into(),
-        json!({
-            "contact_type": s.model.as_str(),
-            "constraint_bodies": s.bodies.iter().map(|&b| body_name(b)).collect::<Vec<_>>(),
-            "friction_coefficient": s.friction_coefficient,
-            "contact_radius_m": s.contact_radius,
-            "force_threshold_N": s.force_threshold,
-            "switching_rule": match s.rule { SwitchRule::ForceNorm => "|F| > force_threshold (3-D norm of the foot's measured force, GCVSpline of the load file at the frame time)", SwitchRule::VerticalForce => "F_y > force_threshold (vertical component of the foot's measured force)" },
-            "time_range_s": [times[0], times[times.len() - 1]],
-            "frame_grid": {"source": "kinematics rows", "n_frames": times.len()},
-            "angle_unit_of_files": k.angle_unit.unit.as_str(),
-        }),
-    );
-    let coords: Vec<Value> = m
-        .coordinates
-        .iter()
-        .map(|c| {
-            let rot = c.is_rotational;
-            json!({"name": c.name, "type": if rot {"rotational"} else {"translational"}, "joint": m.joints[c.joint].name,
-                   "q_unit": if rot {"rad"} else {"m"}, "acc_unit": if rot {"rad/s^2"} else {"m/s^2"}, "induced_position_unit": if rot {"deg"} else {"m"}})
-        })
-        .collect();
-    doc.insert("coordinates".into(), Value::Array(coords));
-    doc.insert("contributors".into(), json!(run.contributors));
-    let acts: Vec<Value> = problem
-        .forces
-        .actuators
-        .iter()
-        .map(|&a| {
-            let f = &m.forces[a];
-            json!({"name": f.name, "class": f.class, "optimal_force": f.force.optimal_force(), "kind": actuator_kind(f, problem.joint_moments)})
-        })
-        .collect();
-    doc.insert("actuators".into(), Value::Array(acts));
-    let mut labels = Vec::new();
-    for &b in &s.bodies {
-        for c in ["Fx", "Fy", "Fz", "Mx", "My", "Mz"] {
-            labels.push(format!(
-                "{}_{}_{c}",
-                constraint_name(&m.bodies[b].name),
-                m.bodies[b].name
-            ));
-        }
-    }
-    doc.insert("constraint_reaction_components".into(), json!(labels));
-
-    let nc = run.contributors.len();
-    let mut frames = Vec::new();
-    let mut sup = vec![0.0f64; n];
-    let mut max_total = vec![0.0f64; n];
-    let mut tmm_max = vec![0.0f64; n];
-    let mut tmm_sq = vec![0.0f64; n];
-    let mut meas_sq = vec![0.0f64; n];
-    let mut consistency = vec![0.0f64; n];
-    let mut grf_sum = 0.0f64;
-    let udot = k.udot.as_ref().expect("accelerations");
-    let mut dd = Data::new(m);
-    for (i, &r) in problem.rows.iter().enumerate() {
-        let fr = &run.frames[i];
-        let mut f = Map::new();
-        f.insert("time_s".into(), json!(k.time[r]));
-        f.insert("kinematics_row".into(), json!(r));
-        let mut active = Map::new();
-        let mut eqs = Map::new();
-        let mut ext = Map::new();
-        for foot in &fr.feet {
-            let name = body_name(foot.body);
-            active.insert(name.clone(), json!(foot.active));
-            let e: Map<String, Value> = foot
-                .equations
-                .iter()
-                .map(|(e, on)| (e.name().to_string(), json!(on)))
-                .collect();
-            eqs.insert(name.clone(), Value::Object(e));
-        }
-        // the frame's body poses, for the COP in the body frame (the contact point OpenSim uses)
-        dynamics::update_positions(m, &mut dd, &k.q[r]);
-        for (li, l) in run.loads[i].iter().enumerate() {
-            let p_body = dd.body_rotation[l.body].transpose() * (l.point - dd.body_origin[l.body]);
-            ext.insert(
-                body_name(l.body),
-                json!({"force_N": v3(&l.force), "point_ground_m": v3(&l.point), "point_in_body_m": v3(&p_body), "torque_Nm": v3(&l.torque), "norm_N": run.load_norms[i][li]}),
-            );
-        }
-        f.insert("contact_active".into(), Value::Object(active));
-        f.insert("constraint_equations".into(), Value::Object(eqs));
-        f.insert("n_constraint_multipliers".into(), json!(fr.n_multipliers));
-        f.insert("external_force".into(), Value::Object(ext));
-        f.insert("q".into(), json!(k.q[r]));
-        f.insert("u".into(), json!(k.u[r]));
-        f.insert("udot_measured".into(), json!(udot[r]));
-        f.insert("actuator_force".into(), json!(problem.forces.values[i]));
-        let mut acc = Map::new();
-        let mut com = Map::new();
-        let mut rea = Map::new();
-        for (c, name) in run.contributors.iter().enumerate() {
-            acc.insert(
-                name.clone(),
-                json!(fr.acc.column(c).iter().copied().collect::<Vec<f64>>()),
-            );
-            com.insert(name.clone(), json!(v3(&fr.com_acc[c])));
-            rea.insert(
-                name.clone(),
-                json!(fr.reactions.column(c).iter().copied().collect::<Vec<f64>>()),
-            );
-        }
-        f.insert("acc".into(), Value::Object(acc));
-        f.insert("com_acc".into(), Value::Object(com));
-        f.insert("constraint_reactions".into(), Value::Object(rea));
-        if problem.joint_moments {
-            f.insert(
-                "inverse_dynamics".into(),
-                json!(run.inverse_dynamics[i].as_slice()),
-            );
-        }
-        frames.push(Value::Object(f));
-
-        // checks
-        for q in 0..n {
-            let total = fr.acc[(q, 0)];
-            let parts: f64 = (1..nc).map(|c| fr.acc[(q, c)]).sum();
-            sup[q] = sup[q].max((parts - total).abs());
-            max_total[q] = max_total[q].max(total.abs());
-            let dm = total - udot[r][q];
-            tmm_max[q] = tmm_max[q].max(dm.abs());
-            tmm_sq[q] += dm * dm;
-            meas_sq[q] += udot[r][q] * udot[r][q];
-            consistency[q] = consistency[q]
-                .max((run.inverse_dynamics[i][q] - run.actuator_generalized_force[i][q]).abs());
-        }
-        for (fi, foot) in fr.feet.iter().enumerate() {
-            if let Some(li) = foot.load {
-                if foot.active {
-                    let rt = fr.reaction(0, fi);
-                    let g = run.loads[i][li].force;
-                    grf_sum = grf_sum.max((Vector3::new(-rt[0], -rt[1], -rt[2]) - g).norm());
-                }
-            }
-        }
-    }
-    doc.insert("frames".into(), Value::Array(frames));
-    let nf = problem.rows.len() as f64;
-    let per: Map<String, Value> = m
-        .coordinates
-        .iter()
-        .enumerate()
-        .map(|(q, c)| {
-            (
-                c.name.clone(),
-                json!({
-                    "superposition_max_abs": sup[q],
-                    "superposition_max_rel_to_max_total": if max_total[q] > 0.0 { sup[q] / max_total[q] } else { 0.0 },
-                    "total_minus_measured_max_abs": tmm_max[q],
-                    "total_minus_measured_rms": (tmm_sq[q] / nf).sqrt(),
-                    "measured_rms": (meas_sq[q] / nf).sqrt(),
-                    "unit": if c.is_rotational { "rad/s^2" } else { "m/s^2" },
-                }),
-            )
-        })
-        .collect();
-    let cons: Map<String, Value> = m
-        .coordinates
-        .iter()
-        .enumerate()
-        .map(|(q, c)| (c.name.clone(), json!(consistency[q])))
-        .collect();
-    doc.insert(
-        "checks".into(),
-        json!({
-            "per_coordinate": per,
-            "summary": {
-                "superposition_max_rel": sup.iter().zip(&max_total).map(|(s, t)| s / t.max(1.0)).fold(0.0, f64::max),
-                "induced_grf_minus_measured_max_N": if s.model == ContactModel::None { Value::Null } else { json!(grf_sum) },
-            },
-            "note": "superposition = sum(all contributors but total) - total; total_minus_measured = IAA total - measured udot; induced_grf_minus_measured = |-(total constraint reaction force) - measured GRF| on constrained feet",
-            "dynamic_consistency_of_inputs": {
-                "definition": "tau_required - tau_actuators per coordinate, max over frames: tau_required = inverse dynamics with the measured external loads and gravity; tau_actuators = generalized force of the input actuator forces",
-                "unit": "N m (rotational), N (translational)",
-                "max_abs": cons,
-            },
-        }),
-    );
-    if problem.joint_moments {
-        doc.insert(
-            "inverse_dynamics".into(),
-            json!({"method": "M(q) udot - G(q) - V(q,u) - sum J^T F_measured (external loads at the frame times)", "units": "N m for rotational coordinates, N for translational"}),
-        );
-    }
-    doc.insert("warnings".into(), json!(problem.warnings));
-    Value::Object(doc)
-}
-
-fn v3(v: &Vector3<f64>) -> [f64; 3] {
-    [v.x, v.y, v.z]
-}
-
-/// Reads, runs (on `threads` threads) and reports.
-pub fn run(args: &IaaArgs, threads: usize) -> Result<(Value, Vec<String>), Error> {
-    let (problem, estimated) = read_problem_with_forces(args)?;
-    let out = run_problem_parallel(&problem, threads)?;
-    let mut doc = report(&problem, &out);
-    if let (Some(e), Value::Object(d)) = (estimated, &mut doc) {
-        d.insert("forces".into(), e);
-    }
-    Ok((doc, problem.warnings.clone()))
+/// Reads, runs (on `threads` threads) and returns the run with its warnings.
+pub fn run(args: &IaaArgs, threads: usize) -> Result<(IaaOutput, Vec<String>), Error> {
+    let (problem, forces) = read_problem_with_forces(args)?;
+    let run = run_problem_parallel(&problem, threads)?;
+    let warnings = problem.warnings.clone();
+    Ok((
+        IaaOutput {
+            problem,
+            run,
+            forces,
+        },
+        warnings,
+    ))
 }

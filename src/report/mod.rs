@@ -1,3 +1,6 @@
-//! Reports: JSON documents built from library results (shared by the CLI and the service).
+//! Reports: JSON documents built from library results (shared by the CLI and the service),
+//! written by serde from typed values (`json.rs`: the conventions they keep).
 
+pub mod iaa;
+pub mod json;
 pub mod primitives;

@@ -4,8 +4,10 @@
 //! Dynamics here are gravity only (no muscles, actuators or external loads), as in the reference.
 
 use nalgebra::DVector;
-use serde_json::{json, Map, Value};
+use serde::ser::{SerializeMap, Serializer};
+use serde::Serialize;
 
+use super::json::{Entries, KeyPlan, Pairs, Seq};
 use crate::dynamics::{self, center_of_mass, Data};
 use crate::geometry::{path_geometry, CouplingVectors, PathScratch};
 use crate::model::Model;
@@ -17,11 +19,81 @@ pub const MOMENT_ARM_REPORT_THRESHOLD: f64 = 1e-9;
 pub struct FrameInput<'a> {
     pub kinematics_row: usize,
     pub time_s: f64,
-    pub tags: Vec<Value>,
+    pub tags: Vec<Tag>,
     /// CoordinateSet order, SI (rad, m).
     pub q: &'a [f64],
     pub u: &'a [f64],
     pub udot: Option<&'a [f64]>,
+}
+
+/// Why a frame was chosen (`tags` of a frame).
+#[derive(Debug, Clone, Serialize)]
+pub struct Tag {
+    pub tag: &'static str,
+    pub requested_time_s: f64,
+    pub frame_minus_requested_s: f64,
+}
+
+/// One frame's primitives, in model order; [`FrameView`] writes them with the model's names.
+#[derive(Debug, Clone)]
+pub struct FramePrimitives {
+    kinematics_row: usize,
+    tags: Vec<Tag>,
+    time_s: f64,
+    q: Vec<f64>,
+    u: Vec<f64>,
+    udot: Option<Vec<f64>>,
+    /// Every body but ground, in body order.
+    bodies: Vec<BodyPose>,
+    com_position: [f64; 3],
+    com_velocity: [f64; 3],
+    /// n × n, row after row.
+    mass_matrix: Vec<f64>,
+    gravity_force: Vec<f64>,
+    velocity_force: Vec<f64>,
+    inverse_dynamics: Option<Vec<f64>>,
+    /// In file order.
+    joints: Vec<JointPose>,
+    /// `knee_<side>` and its entries (each a 3-vector or a row-major 3 × 3 matrix).
+    knees: Vec<(String, Vec<(String, Vec<f64>)>)>,
+    /// In the order of `Model::paths`.
+    muscles: Vec<MusclePrimitives>,
+}
+
+#[derive(Debug, Clone, Serialize)]
+struct BodyPose {
+    origin_in_ground_m: [f64; 3],
+    #[serde(rename = "R_ground_body")]
+    r_ground_body: [f64; 9],
+    com_in_ground_m: [f64; 3],
+}
+
+#[derive(Debug, Clone)]
+struct JointPose {
+    parent_body: usize,
+    child_body: usize,
+    child_origin_in_parent_m: [f64; 3],
+    r_parent_child: [f64; 9],
+}
+
+#[derive(Debug, Clone)]
+struct MusclePrimitives {
+    length_m: f64,
+    lengthening_speed_m_per_s: f64,
+    /// (coordinate, value) above [`MOMENT_ARM_REPORT_THRESHOLD`].
+    moment_arm_m: Vec<(usize, f64)>,
+    generalized_force_per_unit_tension: Vec<(usize, f64)>,
+    /// None without PathWraps.
+    path_wraps: Option<Vec<WrapState>>,
+}
+
+#[derive(Debug, Clone)]
+struct WrapState {
+    path_wrap: String,
+    wrap_object: String,
+    wrap_body: String,
+    /// The tangent points and the arc length, when the path wraps.
+    active: Option<([f64; 3], [f64; 3], f64)>,
 }
 
 /// Reusable buffers for evaluating frames of one model.
@@ -52,92 +124,12 @@ impl<'m> Evaluator<'m> {
     }
 
     /// The model description part of the report (everything but `frames`).
-    pub fn header(&self) -> Map<String, Value> {
-        let m = self.model;
-        let mut h = Map::new();
-        h.insert("model_name".into(), json!(m.name));
-        h.insert(
-            "units".into(),
-            json!({
-                "time": "s", "rotational_coordinate": "rad", "translational_coordinate": "m",
-                "rotational_speed": "rad/s", "translational_speed": "m/s",
-                "rotational_acceleration": "rad/s^2", "translational_acceleration": "m/s^2",
-                "length": "m", "mass": "kg",
-                "generalized_force": "N*m for rotational coordinates, N for translational coordinates",
-                "mass_matrix": "kg*m^2 (rot-rot), kg*m (rot-trans), kg (trans-trans)",
-                "moment_arm": "m for rotational coordinates (dimensionless for translational ones)"
-            }),
-        );
-        h.insert(
-            "gravity_m_per_s2".into(),
-            json!([m.gravity.x, m.gravity.y, m.gravity.z]),
-        );
-        h.insert("total_mass_kg".into(), json!(m.total_mass()));
-        let coords: Vec<Value> = m
-            .coordinates
-            .iter()
-            .map(|c| {
-                json!({
-                    "name": c.name,
-                    "joint": m.joints[c.joint].name,
-                    "type": if c.is_rotational { "rotational" } else { "translational" },
-                    "opensim_motion_type": c.motion_type.as_str(),
-                    "locked": c.locked,
-                    "clamped": c.clamped,
-                    "range": c.range,
-                    "default_value": c.default_value,
-                    "simbody_q_index": c.simbody_index,
-                    "simbody_u_index": c.simbody_index,
-                })
-            })
-            .collect();
-        h.insert("coordinates".into(), Value::Array(coords));
-        let mut mobility: Vec<(usize, &str)> = m
-            .coordinates
-            .iter()
-            .map(|c| (c.simbody_index, c.name.as_str()))
-            .collect();
-        mobility.sort();
-        h.insert(
-            "simbody_mobility_order".into(),
-            json!(mobility.iter().map(|(_, n)| *n).collect::<Vec<_>>()),
-        );
-        let bodies: Vec<Value> = m
-            .bodies
-            .iter()
-            .skip(1)
-            .map(|b| {
-                let i = &b.inertia;
-                json!({
-                    "name": b.name, "mass_kg": b.mass,
-                    "mass_center_in_body_m": [b.mass_center.x, b.mass_center.y, b.mass_center.z],
-                    "inertia_about_com_in_body_kg_m2": {"xx": i[(0,0)], "yy": i[(1,1)], "zz": i[(2,2)], "xy": i[(0,1)], "xz": i[(0,2)], "yz": i[(1,2)]},
-                })
-            })
-            .collect();
-        h.insert("bodies".into(), Value::Array(bodies));
-        let joints: Vec<Value> = joints_in_file_order(m)
-            .map(|j| {
-                json!({
-                    "name": j.name, "type": j.kind,
-                    "parent_body": m.bodies[j.parent_body].name, "child_body": m.bodies[j.child_body].name,
-                    "coordinates": j.coordinates.iter().map(|&c| m.coordinates[c].name.as_str()).collect::<Vec<_>>(),
-                })
-            })
-            .collect();
-        h.insert("joints".into(), Value::Array(joints));
-        let muscles: Vec<Value> =
-            m.paths().map(|(_, f, _)| json!({"name": f.name, "type": f.class, "is_muscle": f.force.is_muscle()})).collect();
-        h.insert("muscles".into(), Value::Array(muscles));
-        h.insert(
-            "inverse_dynamics_includes".into(),
-            json!("gravity only (no muscles, no reserve/residual actuators, no external loads)"),
-        );
-        h
+    pub fn header(&self) -> Header<'m> {
+        Header(self.model)
     }
 
-    /// Evaluates one frame and returns its report object.
-    pub fn frame(&mut self, f: &FrameInput) -> Value {
+    /// Evaluates one frame.
+    pub fn frame(&mut self, f: &FrameInput) -> FramePrimitives {
         let m = self.model;
         let d = &mut self.data;
         dynamics::update_positions(m, d, f.q);
@@ -146,74 +138,45 @@ impl<'m> Evaluator<'m> {
         dynamics::gravity_force(m, d, &mut self.g);
         dynamics::velocity_force(m, d, &mut self.v);
 
-        let by_coord = |x: &[f64]| -> Value {
-            Value::Object(
-                m.coordinates
-                    .iter()
-                    .zip(x)
-                    .map(|(c, v)| (c.name.clone(), json!(v)))
-                    .collect(),
-            )
-        };
-        let mut out = Map::new();
-        out.insert("kinematics_row".into(), json!(f.kinematics_row));
-        out.insert("tags".into(), Value::Array(f.tags.clone()));
-        out.insert("time_s".into(), json!(f.time_s));
-        out.insert("q".into(), by_coord(f.q));
-        out.insert("u".into(), by_coord(f.u));
-        if let Some(ud) = f.udot {
-            out.insert("udot".into(), by_coord(ud));
-        }
-        let mut bodies = Map::new();
-        for (b, body) in m.bodies.iter().enumerate().skip(1) {
-            bodies.insert(
-                body.name.clone(),
-                json!({
-                    "origin_in_ground_m": vec3(&d.body_origin[b]),
-                    "R_ground_body": mat3(&d.body_rotation[b]),
-                    "com_in_ground_m": vec3(&d.body_com[b]),
-                }),
-            );
-        }
-        out.insert("bodies".into(), Value::Object(bodies));
-        out.insert("total_mass_kg".into(), json!(m.total_mass()));
+        let bodies = (1..m.bodies.len())
+            .map(|b| BodyPose {
+                origin_in_ground_m: vec3(&d.body_origin[b]),
+                r_ground_body: mat3(&d.body_rotation[b]),
+                com_in_ground_m: vec3(&d.body_com[b]),
+            })
+            .collect();
         let com = center_of_mass::com_position(m, d);
         let vcom = center_of_mass::com_velocity(m, d);
-        out.insert(
-            "com".into(),
-            json!({"position_m": vec3(&com), "velocity_m_per_s": vec3(&vcom)}),
-        );
         let n = m.n_coordinates();
-        let mm: Vec<Vec<f64>> = (0..n)
-            .map(|i| (0..n).map(|j| d.mass_matrix[(i, j)]).collect())
-            .collect();
-        out.insert("mass_matrix".into(), json!(mm));
-        out.insert("gravity_force".into(), by_coord(self.g.as_slice()));
-        out.insert("velocity_force".into(), by_coord(self.v.as_slice()));
-        if let Some(ud) = f.udot {
+        let mut mass_matrix = Vec::with_capacity(n * n);
+        for i in 0..n {
+            for j in 0..n {
+                mass_matrix.push(d.mass_matrix[(i, j)]);
+            }
+        }
+        let inverse_dynamics = f.udot.map(|ud| {
             dynamics::inverse_dynamics(m, d, ud, &mut self.tau);
-            out.insert("inverse_dynamics".into(), by_coord(self.tau.as_slice()));
-        }
-        let mut joints = Map::new();
-        let mut knees = Map::new();
-        for j in joints_in_file_order(m) {
-            let (rp, pp) = (d.body_rotation[j.parent_body], d.body_origin[j.parent_body]);
-            let rc = d.body_rotation[j.child_body];
-            let origin_in_parent = rp.transpose() * (d.body_origin[j.child_body] - pp);
-            let r_pc = rp.transpose() * rc;
-            joints.insert(
-                j.name.clone(),
-                json!({
-                    "parent_body": m.bodies[j.parent_body].name, "child_body": m.bodies[j.child_body].name,
-                    "child_origin_in_parent_m": vec3(&origin_in_parent),
-                    "R_parent_child": mat3(&r_pc),
-                }),
-            );
-        }
+            self.tau.as_slice().to_vec()
+        });
+        let joints = joints_in_file_order(m)
+            .map(|j| {
+                let (rp, pp) = (d.body_rotation[j.parent_body], d.body_origin[j.parent_body]);
+                let rc = d.body_rotation[j.child_body];
+                let origin_in_parent = rp.transpose() * (d.body_origin[j.child_body] - pp);
+                let r_pc = rp.transpose() * rc;
+                JointPose {
+                    parent_body: j.parent_body,
+                    child_body: j.child_body,
+                    child_origin_in_parent_m: vec3(&origin_in_parent),
+                    r_parent_child: mat3(&r_pc),
+                }
+            })
+            .collect();
         // Knees: the joint driven by knee_angle_<side> (its child, the tibia), and any body moved
         // by a coordinate coupled to it (the Rajagopal patella), each relative to the femur, with
         // d(origin)/d(knee angle) along the coupling vector (the patella follows the knee).
         let coupling = CouplingVectors::new(m, f.q);
+        let mut knees = Vec::new();
         for (k, c) in m.coordinates.iter().enumerate() {
             let Some(side) = c.name.strip_prefix("knee_angle_") else {
                 continue;
@@ -228,7 +191,7 @@ impl<'m> Evaluator<'m> {
                 Some(col) => col.to_vec(),
                 None => vec![(k, 1.0)],
             };
-            let mut e = Map::new();
+            let mut e: Vec<(String, Vec<f64>)> = Vec::new();
             for j in joints_in_file_order(m) {
                 let moved_by_knee = j
                     .coordinates
@@ -254,26 +217,22 @@ impl<'m> Evaluator<'m> {
                 let dv = rp.transpose() * v;
                 let child = strip_side(&m.bodies[body].name);
                 let parent = strip_side(&m.bodies[femur].name);
-                e.insert(
+                e.push((
                     format!("{child}_origin_in_{parent}_m"),
-                    json!(vec3(&origin_in_parent)),
-                );
-                e.insert(format!("R_{parent}_{child}"), json!(mat3(&r_pc)));
-                e.insert(
+                    vec3(&origin_in_parent).to_vec(),
+                ));
+                e.push((format!("R_{parent}_{child}"), mat3(&r_pc).to_vec()));
+                e.push((
                     format!("d_{child}_origin_in_{parent}_d_knee_angle_m_per_rad_fd"),
-                    json!(vec3(&dv)),
-                );
+                    vec3(&dv).to_vec(),
+                ));
             }
             if !e.is_empty() {
-                knees.insert(format!("knee_{side}"), Value::Object(e));
+                knees.push((format!("knee_{side}"), e));
             }
         }
-        out.insert("joints".into(), Value::Object(joints));
-        if !knees.is_empty() {
-            out.insert("knee".into(), Value::Object(knees));
-        }
-        let mut muscles = Map::new();
-        for (_, fe, path) in m.paths() {
+        let mut muscles = Vec::new();
+        for (_, _, path) in m.paths() {
             let geo = path_geometry(
                 m,
                 d,
@@ -291,50 +250,441 @@ impl<'m> Evaluator<'m> {
             } else {
                 coupling.moment_arms(&self.gen_force, &mut self.moment_arm);
             }
-            let listed = |values: &[f64]| {
-                let mut map = Map::new();
-                for (c, g) in m.coordinates.iter().zip(values) {
-                    if g.abs() > MOMENT_ARM_REPORT_THRESHOLD {
-                        map.insert(c.name.clone(), json!(g));
-                    }
-                }
-                map
+            let listed = |values: &[f64]| -> Vec<(usize, f64)> {
+                values
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, g)| g.abs() > MOMENT_ARM_REPORT_THRESHOLD)
+                    .map(|(c, &g)| (c, g))
+                    .collect()
             };
-            let ma = listed(&self.moment_arm);
-            let gf = listed(&self.gen_force);
-            let mut entry = json!({
-                "length_m": geo.length,
-                "lengthening_speed_m_per_s": geo.lengthening_speed,
-                "moment_arm_m": Value::Object(ma),
-                "generalized_force_per_unit_tension": Value::Object(gf),
-            });
-            if !path.wraps.is_empty() {
-                let wraps: Vec<Value> = path
-                    .wraps
+            let path_wraps = (!path.wraps.is_empty()).then(|| {
+                path.wraps
                     .iter()
                     .zip(self.scratch.wraps())
                     .map(|(pw, st)| {
                         let object = &m.wrap_objects[pw.object];
-                        let mut w = json!({
-                            "path_wrap": pw.name,
-                            "wrap_object": object.name,
-                            "wrap_body": m.bodies[object.body].name,
-                            "active": st.active,
-                        });
-                        if st.active {
-                            w["tangent_point_1_in_wrap_body_m"] = json!(vec3(&st.r1_in_body));
-                            w["tangent_point_2_in_wrap_body_m"] = json!(vec3(&st.r2_in_body));
-                            w["arc_length_m"] = json!(st.arc_length);
+                        WrapState {
+                            path_wrap: pw.name.clone(),
+                            wrap_object: object.name.clone(),
+                            wrap_body: m.bodies[object.body].name.clone(),
+                            active: st.active.then(|| {
+                                (vec3(&st.r1_in_body), vec3(&st.r2_in_body), st.arc_length)
+                            }),
                         }
-                        w
                     })
-                    .collect();
-                entry["path_wraps"] = Value::Array(wraps);
-            }
-            muscles.insert(fe.name.clone(), entry);
+                    .collect()
+            });
+            muscles.push(MusclePrimitives {
+                length_m: geo.length,
+                lengthening_speed_m_per_s: geo.lengthening_speed,
+                moment_arm_m: listed(&self.moment_arm),
+                generalized_force_per_unit_tension: listed(&self.gen_force),
+                path_wraps,
+            });
         }
-        out.insert("muscles".into(), Value::Object(muscles));
-        Value::Object(out)
+        FramePrimitives {
+            kinematics_row: f.kinematics_row,
+            tags: f.tags.clone(),
+            time_s: f.time_s,
+            q: f.q.to_vec(),
+            u: f.u.to_vec(),
+            udot: f.udot.map(<[f64]>::to_vec),
+            bodies,
+            com_position: vec3(&com),
+            com_velocity: vec3(&vcom),
+            mass_matrix,
+            gravity_force: self.g.as_slice().to_vec(),
+            velocity_force: self.v.as_slice().to_vec(),
+            inverse_dynamics,
+            joints,
+            knees,
+            muscles,
+        }
+    }
+}
+
+/// The model's names as object keys, computed once for every frame of a document.
+pub struct Names {
+    coordinates: KeyPlan,
+    bodies: KeyPlan,
+    joints: KeyPlan,
+    muscles: KeyPlan,
+    /// The joints in file order (indices into `Model::joints`) and the paths' force names.
+    joint_order: Vec<usize>,
+    muscle_names: Vec<String>,
+}
+
+impl Names {
+    pub fn new(m: &Model) -> Self {
+        let joint_order: Vec<usize> = {
+            let mut js: Vec<usize> = (0..m.joints.len()).collect();
+            js.sort_by_key(|&j| m.joints[j].file_index);
+            js
+        };
+        let muscle_names: Vec<String> = m.paths().map(|(_, f, _)| f.name.clone()).collect();
+        Names {
+            coordinates: KeyPlan::new(m.coordinates.iter().map(|c| c.name.as_str())),
+            bodies: KeyPlan::new(m.bodies.iter().skip(1).map(|b| b.name.as_str())),
+            joints: KeyPlan::new(joint_order.iter().map(|&j| m.joints[j].name.as_str())),
+            muscles: KeyPlan::new(muscle_names.iter().map(String::as_str)),
+            joint_order,
+            muscle_names,
+        }
+    }
+}
+
+/// The model description of the report: [`Header::write_entries`] writes its entries into the
+/// document's object.
+pub struct Header<'m>(pub &'m Model);
+
+#[derive(Serialize)]
+struct Units {
+    time: &'static str,
+    rotational_coordinate: &'static str,
+    translational_coordinate: &'static str,
+    rotational_speed: &'static str,
+    translational_speed: &'static str,
+    rotational_acceleration: &'static str,
+    translational_acceleration: &'static str,
+    length: &'static str,
+    mass: &'static str,
+    generalized_force: &'static str,
+    mass_matrix: &'static str,
+    moment_arm: &'static str,
+}
+
+#[derive(Serialize)]
+struct CoordinateDescription<'a> {
+    name: &'a str,
+    joint: &'a str,
+    #[serde(rename = "type")]
+    kind: &'static str,
+    opensim_motion_type: &'a str,
+    locked: bool,
+    clamped: bool,
+    range: [f64; 2],
+    default_value: f64,
+    simbody_q_index: usize,
+    simbody_u_index: usize,
+}
+
+#[derive(Serialize)]
+struct Inertia {
+    xx: f64,
+    yy: f64,
+    zz: f64,
+    xy: f64,
+    xz: f64,
+    yz: f64,
+}
+
+#[derive(Serialize)]
+struct BodyDescription<'a> {
+    name: &'a str,
+    mass_kg: f64,
+    mass_center_in_body_m: [f64; 3],
+    inertia_about_com_in_body_kg_m2: Inertia,
+}
+
+#[derive(Serialize)]
+struct JointDescription<'a> {
+    name: &'a str,
+    #[serde(rename = "type")]
+    kind: &'a str,
+    parent_body: &'a str,
+    child_body: &'a str,
+    coordinates: Vec<&'a str>,
+}
+
+#[derive(Serialize)]
+struct MuscleDescription<'a> {
+    name: &'a str,
+    #[serde(rename = "type")]
+    kind: &'a str,
+    is_muscle: bool,
+}
+
+impl Header<'_> {
+    pub fn model_name(&self) -> &str {
+        &self.0.name
+    }
+
+    /// Every entry but `model_name` (which documents place themselves), in the reference's order.
+    pub fn write_entries<M: SerializeMap>(&self, h: &mut M) -> Result<(), M::Error> {
+        let m = self.0;
+        h.serialize_entry(
+            "units",
+            &Units {
+                time: "s",
+                rotational_coordinate: "rad",
+                translational_coordinate: "m",
+                rotational_speed: "rad/s",
+                translational_speed: "m/s",
+                rotational_acceleration: "rad/s^2",
+                translational_acceleration: "m/s^2",
+                length: "m",
+                mass: "kg",
+                generalized_force:
+                    "N*m for rotational coordinates, N for translational coordinates",
+                mass_matrix: "kg*m^2 (rot-rot), kg*m (rot-trans), kg (trans-trans)",
+                moment_arm: "m for rotational coordinates (dimensionless for translational ones)",
+            },
+        )?;
+        h.serialize_entry("gravity_m_per_s2", &[m.gravity.x, m.gravity.y, m.gravity.z])?;
+        h.serialize_entry("total_mass_kg", &m.total_mass())?;
+        h.serialize_entry(
+            "coordinates",
+            &Seq {
+                len: m.coordinates.len(),
+                item: |i: usize| {
+                    let c = &m.coordinates[i];
+                    CoordinateDescription {
+                        name: &c.name,
+                        joint: &m.joints[c.joint].name,
+                        kind: if c.is_rotational {
+                            "rotational"
+                        } else {
+                            "translational"
+                        },
+                        opensim_motion_type: c.motion_type.as_str(),
+                        locked: c.locked,
+                        clamped: c.clamped,
+                        range: c.range,
+                        default_value: c.default_value,
+                        simbody_q_index: c.simbody_index,
+                        simbody_u_index: c.simbody_index,
+                    }
+                },
+            },
+        )?;
+        let mut mobility: Vec<(usize, &str)> = m
+            .coordinates
+            .iter()
+            .map(|c| (c.simbody_index, c.name.as_str()))
+            .collect();
+        mobility.sort();
+        h.serialize_entry(
+            "simbody_mobility_order",
+            &mobility.iter().map(|(_, n)| *n).collect::<Vec<_>>(),
+        )?;
+        h.serialize_entry(
+            "bodies",
+            &Seq {
+                len: m.bodies.len().saturating_sub(1),
+                item: |i: usize| {
+                    let b = &m.bodies[i + 1];
+                    let j = &b.inertia;
+                    BodyDescription {
+                        name: &b.name,
+                        mass_kg: b.mass,
+                        mass_center_in_body_m: [b.mass_center.x, b.mass_center.y, b.mass_center.z],
+                        inertia_about_com_in_body_kg_m2: Inertia {
+                            xx: j[(0, 0)],
+                            yy: j[(1, 1)],
+                            zz: j[(2, 2)],
+                            xy: j[(0, 1)],
+                            xz: j[(0, 2)],
+                            yz: j[(1, 2)],
+                        },
+                    }
+                },
+            },
+        )?;
+        let joints: Vec<JointDescription> = joints_in_file_order(m)
+            .map(|j| JointDescription {
+                name: &j.name,
+                kind: &j.kind,
+                parent_body: &m.bodies[j.parent_body].name,
+                child_body: &m.bodies[j.child_body].name,
+                coordinates: j
+                    .coordinates
+                    .iter()
+                    .map(|&c| m.coordinates[c].name.as_str())
+                    .collect(),
+            })
+            .collect();
+        h.serialize_entry("joints", &joints)?;
+        let muscles: Vec<MuscleDescription> = m
+            .paths()
+            .map(|(_, f, _)| MuscleDescription {
+                name: &f.name,
+                kind: &f.class,
+                is_muscle: f.force.is_muscle(),
+            })
+            .collect();
+        h.serialize_entry("muscles", &muscles)?;
+        h.serialize_entry(
+            "inverse_dynamics_includes",
+            "gravity only (no muscles, no reserve/residual actuators, no external loads)",
+        )
+    }
+}
+
+/// A frame written with the model's names.
+pub struct FrameView<'a> {
+    pub model: &'a Model,
+    pub names: &'a Names,
+    pub frame: &'a FramePrimitives,
+}
+
+#[derive(Serialize)]
+struct Com {
+    position_m: [f64; 3],
+    velocity_m_per_s: [f64; 3],
+}
+
+#[derive(Serialize)]
+struct JointEntry<'a> {
+    parent_body: &'a str,
+    child_body: &'a str,
+    child_origin_in_parent_m: [f64; 3],
+    #[serde(rename = "R_parent_child")]
+    r_parent_child: [f64; 9],
+}
+
+#[derive(Serialize)]
+struct WrapEntry<'a> {
+    path_wrap: &'a str,
+    wrap_object: &'a str,
+    wrap_body: &'a str,
+    active: bool,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    tangent_point_1_in_wrap_body_m: Option<[f64; 3]>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    tangent_point_2_in_wrap_body_m: Option<[f64; 3]>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    arc_length_m: Option<f64>,
+}
+
+struct MuscleEntry<'a> {
+    model: &'a Model,
+    muscle: &'a MusclePrimitives,
+}
+
+impl Serialize for MuscleEntry<'_> {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let mp = self.muscle;
+        let named = |values: &[(usize, f64)]| -> Vec<(&str, f64)> {
+            values
+                .iter()
+                .map(|&(c, g)| (self.model.coordinates[c].name.as_str(), g))
+                .collect()
+        };
+        let mut e = s.serialize_map(None)?;
+        e.serialize_entry("length_m", &mp.length_m)?;
+        e.serialize_entry("lengthening_speed_m_per_s", &mp.lengthening_speed_m_per_s)?;
+        e.serialize_entry("moment_arm_m", &Pairs(&named(&mp.moment_arm_m)))?;
+        e.serialize_entry(
+            "generalized_force_per_unit_tension",
+            &Pairs(&named(&mp.generalized_force_per_unit_tension)),
+        )?;
+        if let Some(wraps) = &mp.path_wraps {
+            let entries: Vec<WrapEntry> = wraps
+                .iter()
+                .map(|w| WrapEntry {
+                    path_wrap: &w.path_wrap,
+                    wrap_object: &w.wrap_object,
+                    wrap_body: &w.wrap_body,
+                    active: w.active.is_some(),
+                    tangent_point_1_in_wrap_body_m: w.active.map(|a| a.0),
+                    tangent_point_2_in_wrap_body_m: w.active.map(|a| a.1),
+                    arc_length_m: w.active.map(|a| a.2),
+                })
+                .collect();
+            e.serialize_entry("path_wraps", &entries)?;
+        }
+        e.end()
+    }
+}
+
+/// `{coordinate name: value}` in CoordinateSet order.
+fn by_coordinate<'a>(m: &'a Model, plan: &'a KeyPlan, x: &'a [f64]) -> impl Serialize + 'a {
+    Entries {
+        plan,
+        key: move |i: usize| m.coordinates[i].name.as_str(),
+        value: move |i: usize| x[i],
+    }
+}
+
+impl<'a> Serialize for FrameView<'a> {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let (m, names, f) = (self.model, self.names, self.frame);
+        let by_coord = |x: &'a [f64]| by_coordinate(m, &names.coordinates, x);
+        let mut out = s.serialize_map(None)?;
+        out.serialize_entry("kinematics_row", &f.kinematics_row)?;
+        out.serialize_entry("tags", &f.tags)?;
+        out.serialize_entry("time_s", &f.time_s)?;
+        out.serialize_entry("q", &by_coord(&f.q))?;
+        out.serialize_entry("u", &by_coord(&f.u))?;
+        if let Some(ud) = &f.udot {
+            out.serialize_entry("udot", &by_coord(ud))?;
+        }
+        out.serialize_entry(
+            "bodies",
+            &Entries {
+                plan: &names.bodies,
+                key: |i: usize| m.bodies[i + 1].name.as_str(),
+                value: |i: usize| &f.bodies[i],
+            },
+        )?;
+        out.serialize_entry("total_mass_kg", &m.total_mass())?;
+        out.serialize_entry(
+            "com",
+            &Com {
+                position_m: f.com_position,
+                velocity_m_per_s: f.com_velocity,
+            },
+        )?;
+        let n = m.n_coordinates();
+        out.serialize_entry(
+            "mass_matrix",
+            &Seq {
+                len: n,
+                item: |i: usize| &f.mass_matrix[i * n..(i + 1) * n],
+            },
+        )?;
+        out.serialize_entry("gravity_force", &by_coord(&f.gravity_force))?;
+        out.serialize_entry("velocity_force", &by_coord(&f.velocity_force))?;
+        if let Some(tau) = &f.inverse_dynamics {
+            out.serialize_entry("inverse_dynamics", &by_coord(tau))?;
+        }
+        out.serialize_entry(
+            "joints",
+            &Entries {
+                plan: &names.joints,
+                key: |i: usize| m.joints[names.joint_order[i]].name.as_str(),
+                value: |i: usize| {
+                    let j = &f.joints[i];
+                    JointEntry {
+                        parent_body: &m.bodies[j.parent_body].name,
+                        child_body: &m.bodies[j.child_body].name,
+                        child_origin_in_parent_m: j.child_origin_in_parent_m,
+                        r_parent_child: j.r_parent_child,
+                    }
+                },
+            },
+        )?;
+        if !f.knees.is_empty() {
+            let knees: Vec<(&str, Pairs<String, Vec<f64>>)> = f
+                .knees
+                .iter()
+                .map(|(k, e)| (k.as_str(), Pairs(e.as_slice())))
+                .collect();
+            out.serialize_entry("knee", &Pairs(&knees))?;
+        }
+        out.serialize_entry(
+            "muscles",
+            &Entries {
+                plan: &names.muscles,
+                key: |i: usize| names.muscle_names[i].as_str(),
+                value: |i: usize| MuscleEntry {
+                    model: m,
+                    muscle: &f.muscles[i],
+                },
+            },
+        )?;
+        out.end()
     }
 }
 

@@ -12,7 +12,7 @@ use axum::response::{IntoResponse, Response};
 use serde_json::{json, Value};
 
 use crate::commands::analyze::analyze;
-use crate::commands::iaa::{problem_for_rows, report, run_problem_parallel, select_rows};
+use crate::commands::iaa::{problem_for_rows, run_problem_parallel, select_rows, IaaDocument};
 use crate::commands::static_optimization::estimated_forces;
 use crate::service::app::AppState;
 use crate::service::error::{parse_json, ApiError, Location};
@@ -153,8 +153,9 @@ pub fn run_positions(job: PositionsJob) -> Result<Value, ApiError> {
     Ok(with_computed_by(out.document, p))
 }
 
-/// The induced acceleration analysis of a valid job.
-pub fn run_iaa(job: IaaJob) -> Result<Value, ApiError> {
+/// The induced acceleration analysis of a valid job, serialised (the typed document is written
+/// from the results, with no tree between).
+pub fn run_iaa(job: IaaJob) -> Result<Vec<u8>, ApiError> {
     let p = &job.prepared;
     let lib = |e: crate::Error| {
         let at = locate(&e, p.options_at);
@@ -170,13 +171,27 @@ pub fn run_iaa(job: IaaJob) -> Result<Value, ApiError> {
     let forces = p.forces.as_ref().or(estimated.as_ref().map(|e| &e.storage));
     let mut problem = problem_for_rows(&p.inputs, rows, forces, job.joint_moments).map_err(lib)?;
     let run = run_problem_parallel(&problem, 1).map_err(lib)?;
-    let mut doc = report(&problem, &run);
-    if let (Some(e), Value::Object(d)) = (estimated, &mut doc) {
-        problem.warnings.extend(e.warnings);
-        d.insert("forces".into(), e.report);
-        d.insert("warnings".into(), json!(problem.warnings));
+    if let Some(e) = &estimated {
+        problem.warnings.extend(e.warnings.iter().cloned());
     }
-    Ok(with_computed_by(doc, p))
+    let doc =
+        IaaDocument::new(&problem, &run, estimated.as_ref().map(|e| &e.report)).map_err(lib)?;
+    Ok(serialised(&WithComputedBy {
+        doc: &doc,
+        computed_by: computed_by(p),
+    }))
+}
+
+/// A document with the service's `computed_by` last.
+#[derive(serde::Serialize)]
+struct WithComputedBy<'a, T: serde::Serialize> {
+    #[serde(flatten)]
+    doc: &'a T,
+    computed_by: Value,
+}
+
+fn serialised<T: serde::Serialize + ?Sized>(doc: &T) -> Vec<u8> {
+    serde_json::to_vec(doc).unwrap_or_default()
 }
 
 /// An analysis route: a JSON body (`from_json`) or `multipart/form-data` files (`from_parts`),
@@ -185,8 +200,8 @@ async fn analysis(
     state: Arc<AppState>,
     headers: HeaderMap,
     body: Body,
-    from_json: fn(&AppState, &[u8]) -> Result<Value, ApiError>,
-    from_parts: fn(&AppState, Parts) -> Result<Value, ApiError>,
+    from_json: fn(&AppState, &[u8]) -> Result<Vec<u8>, ApiError>,
+    from_parts: fn(&AppState, Parts) -> Result<Vec<u8>, ApiError>,
 ) -> Result<Response, ApiError> {
     let media = media_type(&headers);
     let multipart = match media.as_str() {
@@ -216,11 +231,10 @@ async fn analysis(
         if panic {
             panic!("test panic");
         }
-        let doc = match input {
-            Input::Files(parts) => from_parts(&st, parts)?,
-            Input::Json(bytes) => from_json(&st, &bytes)?,
-        };
-        Ok(serde_json::to_vec(&doc).unwrap_or_default())
+        match input {
+            Input::Files(parts) => from_parts(&st, parts),
+            Input::Json(bytes) => from_json(&st, &bytes),
+        }
     })
     .await?;
     Ok(json_bytes(StatusCode::OK, out))
@@ -237,9 +251,12 @@ pub async fn induced_positions(
         body,
         |st, bytes| {
             let req: PositionsRequest = parse_json(bytes)?;
-            run_positions(req.into_job(&st.registry, &st.limits())?)
+            run_positions(req.into_job(&st.registry, &st.limits())?).map(|d| serialised(&d))
         },
-        |st, parts| run_positions(parts.into_positions_job(&st.registry, &st.limits())?),
+        |st, parts| {
+            run_positions(parts.into_positions_job(&st.registry, &st.limits())?)
+                .map(|d| serialised(&d))
+        },
     )
     .await
 }
