@@ -41,6 +41,7 @@ enum Document {
     Value(serde_json::Value),
     Iaa(iaa::IaaOutput),
     Evaluate(evaluate::EvaluateOutput),
+    Analyze(gaitdecomp::report::induced_positions::AnalyzeDocument),
 }
 
 /// Writes a command's document to stdout (buffered, locked once). An analysis' document is
@@ -54,6 +55,7 @@ fn write_document(doc: &Document, layout: Layout) -> Result<(), String> {
             json::write_document(&d, out, layout)
         }
         Document::Evaluate(e) => json::write_document(e, out, layout),
+        Document::Analyze(a) => json::write_document(a, out, layout),
     };
     // A full disk or a closed file: the document is incomplete, so say so; a reader that
     // stopped reading (`| head`) has what it wanted, as before: exit status 1, no message.
@@ -565,7 +567,7 @@ fn main() -> ExitCode {
                 })
                 .map(|o| {
                     eprint!("{}", o.summary);
-                    (Document::Value(o.document), o.warnings)
+                    (Document::Analyze(o.document), o.warnings)
                 })
             })
         }

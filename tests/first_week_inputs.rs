@@ -398,7 +398,8 @@ fn failed_reconstruction_check_is_first_in_the_document_and_the_summary() {
         },
     );
     let out = run(&args).unwrap();
-    let doc = out.document.as_object().unwrap();
+    let document = out.document_value();
+    let doc = document.as_object().unwrap();
     assert_eq!(doc.keys().next().unwrap(), "reconstruction_check");
     let c = &doc["reconstruction_check"];
     assert_eq!(c["valid"], false, "{c}");
@@ -433,7 +434,8 @@ fn passed_reconstruction_check_and_window_cut_back_and_loaded_swing_foot() {
         },
     );
     let out = run(&args).unwrap();
-    let w = warnings_of(&out.document);
+    let document = out.document_value();
+    let w = warnings_of(&document);
     assert!(
         w.iter()
             .any(|w| w.contains("side 'r' is analysed as the swing limb")
@@ -444,9 +446,9 @@ fn passed_reconstruction_check_and_window_cut_back_and_loaded_swing_foot() {
         .warnings
         .iter()
         .any(|w| w.contains("side 'r' is analysed")));
-    let rule = out.document["events"]["rule"].as_str().unwrap();
+    let rule = document["events"]["rule"].as_str().unwrap();
     assert!(rule.contains("requested 0.83 s to 0.907 s"), "{rule}");
-    assert!(out.document["reconstruction_check"]["valid"].is_boolean());
+    assert!(document["reconstruction_check"]["valid"].is_boolean());
     // A window beyond the data is cut back: said in warnings, not only in a note.
     let mut args = args;
     args.side = Some(Side::Left);
@@ -455,7 +457,8 @@ fn passed_reconstruction_check_and_window_cut_back_and_loaded_swing_foot() {
         to: Some(1.5),
     };
     let out = run(&args).unwrap();
-    let w = warnings_of(&out.document);
+    let document = out.document_value();
+    let w = warnings_of(&document);
     assert!(
         w.iter()
             .any(|w| w.contains("requested interval 0.9–1.5 s") && w.contains("cut back")),
@@ -484,7 +487,8 @@ fn toe_off_before_the_kinematics_is_a_warning() {
         },
     );
     let out = run(&args).unwrap();
-    let notes = out.document["events"]["notes"].as_array().unwrap().clone();
+    let document = out.document_value();
+    let notes = document["events"]["notes"].as_array().unwrap().clone();
     // gait2354's left toe-off (0.7983 s) precedes the kinematics (0.83 s).
     assert!(
         notes
@@ -492,7 +496,7 @@ fn toe_off_before_the_kinematics_is_a_warning() {
             .any(|n| n.as_str().unwrap().contains("precedes the kinematics")),
         "{notes:?}"
     );
-    let w = warnings_of(&out.document);
+    let w = warnings_of(&document);
     for n in notes {
         assert!(
             w.contains(&n.as_str().unwrap().to_string()),
@@ -519,14 +523,15 @@ fn without_forces_the_document_says_why_per_muscle_results_are_absent() {
         },
     );
     let out = run(&args).unwrap();
-    let note = out.document["per_muscle_results"].as_str().unwrap();
+    let document = out.document_value();
+    let note = document["per_muscle_results"].as_str().unwrap();
     assert!(note.contains("no actuator forces given"), "{note}");
     assert!(out
         .warnings
         .iter()
         .any(|w| w.contains("no actuator forces given")));
     assert_eq!(
-        out.document["reconstruction_check"]["analysis"],
+        document["reconstruction_check"]["analysis"],
         "net joint moments"
     );
 }

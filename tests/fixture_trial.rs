@@ -73,7 +73,7 @@ fn fixture_args() -> AnalyzeArgs {
 fn fixture_swing_is_reconstructed_to_numerical_precision() {
     let args = fixture_args();
     let out = run(&args).unwrap();
-    let doc = out.document;
+    let doc = out.document_value();
     let names = doc["coordinates"].as_array().unwrap();
     let residual = doc["at_t1"]["residual"].as_array().unwrap();
     let mut worst: f64 = 0.0;
@@ -155,7 +155,7 @@ fn fixture_request_through_the_service_matches_the_files() {
         from: Some(0.0),
         to: Some(req["interval"]["to_s"].as_f64().unwrap()),
     };
-    let files = run(&args).unwrap().document;
+    let files = run(&args).unwrap().document_value();
     let fg = &files["grouped_at_t1"]["knee_angle_r"];
     for (key, v) in fg.as_object().unwrap() {
         let (a, b) = (v.as_f64().unwrap(), g[key].as_f64().unwrap());

@@ -73,7 +73,7 @@ fn opensim_forward_simulation_closes_to_the_integration_error() {
     let mut worst_max = Vec::new();
     let mut rms = Vec::new();
     for rule in [Integration::Trapezoid, Integration::CubicSpline] {
-        let doc = run(&sim_args(&shared, rule)).unwrap().document;
+        let doc = run(&sim_args(&shared, rule)).unwrap().document_value();
         assert_eq!(doc["method"]["n_frames"], 16);
         let names: Vec<String> = doc["coordinates"]
             .as_array()
@@ -294,7 +294,7 @@ fn analyse(m: &Model, samples: &[Sample], on: [f64; 3], rule: Integration) -> Va
     };
     analyze(&inputs, Some(&fs), &GroupOverrides::default(), &args)
         .unwrap()
-        .document
+        .document_value()
 }
 
 #[test]

@@ -58,7 +58,7 @@ fn analyze_with_summary(shared: &Path, t: &Trial) -> (Value, String) {
         residual_threshold: 1.0,
     };
     let out = run(&args).unwrap();
-    (out.document, out.summary)
+    (out.document_value(), out.summary)
 }
 
 fn f(v: &Value) -> f64 {

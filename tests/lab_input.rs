@@ -37,7 +37,7 @@ fn ik_motion_file_is_filtered_differentiated_and_decomposed() {
         threads: 1,
         residual_threshold: 1.0,
     };
-    let doc = run(&args).unwrap().document;
+    let doc = run(&args).unwrap().document_value();
     let processing = doc["processing"]["kinematics"].as_str().unwrap();
     assert!(
         processing.contains("Butterworth")

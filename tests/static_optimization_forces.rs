@@ -76,7 +76,7 @@ fn both(iaa: IaaArgs, interval: Interval, side: Side, scratch: &Path) -> (Value,
         side,
     ))
     .unwrap()
-    .document;
+    .document_value();
     let block = &estimated["forces"];
     assert_eq!(block["estimated"], true);
     assert!(block["note"]
@@ -100,7 +100,7 @@ fn both(iaa: IaaArgs, interval: Interval, side: Side, scratch: &Path) -> (Value,
         side,
     ))
     .unwrap()
-    .document;
+    .document_value();
     assert_eq!(given["forces"]["estimated"], false);
     (estimated, given)
 }

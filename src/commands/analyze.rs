@@ -7,26 +7,28 @@ use std::collections::BTreeMap;
 use std::path::PathBuf;
 
 use nalgebra::DMatrix;
-use serde_json::{json, Map, Value};
+use serde_json::Value;
 
 use crate::analysis::conventions::{flexion_sign, flexion_sign_of, FlexionSign};
 use crate::analysis::events::{contact_events, find_swing, EndEvent, Swing};
 use crate::analysis::generalized_forces::actuator_columns;
 use crate::analysis::groups::{joint_class, muscle_groups, GroupOverrides, MuscleInfo, Side};
-use crate::analysis::induced_positions::{
-    induced_positions, AccelerationSeries, FrameSeries, InducedPositions,
-};
+use crate::analysis::induced_positions::{induced_positions, AccelerationSeries, InducedPositions};
 use crate::analysis::integration::Integration;
 use crate::commands::iaa::{
     problem_for_rows, problem_sharing_loads, read_inputs, run_problem_parallel,
     run_problems_parallel, IaaArgs, IaaProblem, IaaRun, TrialInputs,
 };
-use crate::commands::static_optimization::estimated_forces;
+use crate::commands::static_optimization::{estimated_forces, EstimatedForces};
 use crate::dynamics::{self, Data};
 use crate::error::{Error, InputError};
 use crate::geometry::PathScratch;
 use crate::io::storage::Storage;
 use crate::model::{Force, Model};
+use crate::report::induced_positions::{
+    deg_or_m, ActuatorPart, AnalyzeDocument, Decomposition, DecompositionOptions, Events,
+    ForcesBlock, PerNewton, PerUnitForce, Processing, SwingEvents,
+};
 use crate::trial::LoadSplines;
 
 /// How the interval is chosen.
@@ -76,14 +78,6 @@ struct Chosen {
     rule: String,
     /// What a person must know about the interval (cut back to the data, ...).
     warnings: Vec<String>,
-}
-
-fn deg_or_m(model: &Model, k: usize, x: f64) -> f64 {
-    if model.coordinates[k].is_rotational {
-        x.to_degrees()
-    } else {
-        x
-    }
 }
 
 /// Vertical force series (time, F_y) of the external load applied to `body`.
@@ -450,215 +444,19 @@ fn joints_spanned(problem: &IaaProblem) -> BTreeMap<String, Vec<String>> {
     out
 }
 
-/// The document for one decomposition (actuators or joint moments).
-fn decomposition_json(
-    problem: &IaaProblem,
-    run: &IaaRun,
-    ip: &InducedPositions,
-    groups: &[(String, Vec<String>)],
-    focus: &[usize],
-    args: &AnalyzeArgs,
-) -> Map<String, Value> {
-    let m = &problem.model;
-    let nq = m.n_coordinates();
-    let nf = ip.time.len();
-    let conv = |k: usize, x: f64| deg_or_m(m, k, x);
-    let row = |v: &[f64]| -> Vec<f64> { (0..nq).map(|k| conv(k, v[k])).collect() };
-    let last = nf - 1;
-    let mut doc = Map::new();
-    doc.insert(
-        "variant".into(),
-        json!(if problem.joint_moments {
-            "joint_moments"
-        } else {
-            "pathactuator"
-        }),
-    );
-    doc.insert(
-        "method".into(),
-        json!({
-            "integration": ip.rule.description(),
-            "rule": ip.rule.as_str(),
-            "grid_s": ip.time, "t0_s": ip.time[0], "t1_s": ip.time[last], "n_frames": nf,
-            "units": "deg for rotational coordinates, m for translational",
-            "sum_definition": "velocity_term + sum over contributors except \"total\" (gravity, velocity, every actuator and passive element); residual = observed - sum",
-        }),
-    );
-    doc.insert(
-        "coordinates".into(),
-        json!(m
-            .coordinates
-            .iter()
-            .map(|c| c.name.as_str())
-            .collect::<Vec<_>>()),
-    );
-    doc.insert("q0".into(), json!(row(&ip.q0)));
-    doc.insert("qdot0".into(), json!(row(&ip.qdot0)));
-    // Every t1 row is converted once and reused below.
-    let contrib_t1: Vec<Vec<f64>> = ip.positions.iter().map(|p| row(p.frame(last))).collect();
-    let mut contributors = Map::new();
-    for (c, name) in run.contributors.iter().enumerate() {
-        contributors.insert(name.clone(), json!(contrib_t1[c]));
-    }
-    let total_di = ip
-        .total
-        .map(|t| contrib_t1[t].clone())
-        .unwrap_or_else(|| vec![0.0; nq]);
-    let meas = row(ip.measured_double_integrated.frame(last));
-    let init = row(ip.initial_velocity_term.frame(last));
-    let obs = row(ip.observed.frame(last));
-    let sum = row(ip.sum.frame(last));
-    let residual = row(ip.residual.frame(last));
-    doc.insert(
-        "at_t1".into(),
-        json!({
-            "initial_velocity_term": init,
-            "contributors": contributors,
-            "observed": obs,
-            "sum": sum,
-            "residual": residual,
-            "total_double_integrated": total_di,
-            "measured_udot_double_integrated": meas,
-        }),
-    );
-    doc.insert(
-        "residual_breakdown_at_t1".into(),
-        json!({
-            "superposition": (0..nq).map(|k| sum[k] - init[k] - total_di[k]).collect::<Vec<_>>(),
-            "total_vs_measured_udot": (0..nq).map(|k| total_di[k] - meas[k]).collect::<Vec<_>>(),
-            "integration_of_measured_udot_vs_observed": (0..nq).map(|k| obs[k] - init[k] - meas[k]).collect::<Vec<_>>(),
-            "note": "observed - sum = -(superposition) - (total_vs_measured_udot) + (integration_of_measured_udot_vs_observed)",
-        }),
-    );
-    // A series as a JSON array of frames, built directly (not through Vec<Vec<f64>> and
-    // `to_value`).
-    let series = |s: &FrameSeries| -> Value {
-        Value::Array(
-            s.frames()
-                .map(|f| {
-                    Value::Array(
-                        f.iter()
-                            .enumerate()
-                            .map(|(k, &x)| Value::from(conv(k, x)))
-                            .collect(),
-                    )
-                })
-                .collect(),
-        )
-    };
-    // (Large values are moved into their maps: `json!` would copy them.)
-    if args.time_series {
-        let mut ts_contrib = Map::new();
-        for (c, name) in run.contributors.iter().enumerate() {
-            ts_contrib.insert(name.clone(), series(&ip.positions[c]));
-        }
-        let mut ts = Map::new();
-        ts.insert(
-            "initial_velocity_term".into(),
-            series(&ip.initial_velocity_term),
-        );
-        ts.insert("observed".into(), series(&ip.observed));
-        ts.insert("sum".into(), series(&ip.sum));
-        ts.insert("residual".into(), series(&ip.residual));
-        ts.insert("contributors".into(), Value::Object(ts_contrib));
-        ts.insert("layout".into(), json!("[frame][coordinate]"));
-        doc.insert("time_series".into(), Value::Object(ts));
-    }
-    if args.velocities {
-        let mut at = Map::new();
-        let mut ts = Map::new();
-        for (c, name) in run.contributors.iter().enumerate() {
-            at.insert(name.clone(), json!(row(ip.velocities[c].frame(last))));
-            if args.time_series {
-                ts.insert(name.clone(), series(&ip.velocities[c]));
-            }
-        }
-        let mut v = json!({"units": "deg/s for rotational coordinates, m/s for translational", "at_t1": at});
-        if args.time_series {
-            v["time_series"] = Value::Object(ts);
-            v["layout"] = json!("[frame][coordinate]");
-        }
-        doc.insert("induced_velocities".into(), v);
-    }
-    // groups at t1 for the focus coordinates
-    let index: BTreeMap<&str, usize> = run
-        .contributors
-        .iter()
-        .enumerate()
-        .map(|(i, c)| (c.as_str(), i))
-        .collect();
-    let mut grouped = Map::new();
-    for &k in focus {
-        let mut g = Map::new();
-        g.insert("velocity_term_initial_speed".into(), json!(init[k]));
-        for (name, members) in groups {
-            let v: f64 = members
-                .iter()
-                .filter_map(|mname| index.get(mname.as_str()))
-                .map(|&c| contrib_t1[c][k])
-                .sum();
-            g.insert(name.clone(), json!(v));
-        }
-        g.insert("observed_change".into(), json!(obs[k]));
-        g.insert("sum_all_terms".into(), json!(sum[k]));
-        g.insert("residual".into(), json!(residual[k]));
-        grouped.insert(m.coordinates[k].name.clone(), Value::Object(g));
-    }
-    doc.insert("grouped_at_t1".into(), Value::Object(grouped));
-    let mut gmap = Map::new();
-    gmap.insert("velocity_term_initial_speed".into(), json!("qdot0*(t1-t0)"));
-    for (name, members) in groups {
-        gmap.insert(name.clone(), json!(members));
-    }
-    doc.insert("groups".into(), Value::Object(gmap));
-    // the reconstruction check
-    let mut flagged = Vec::new();
-    for k in 0..nq {
-        if residual[k].abs()
-            > args.residual_threshold
-                * if m.coordinates[k].is_rotational {
-                    1.0
-                } else {
-                    0.01
-                }
-        {
-            flagged.push(m.coordinates[k].name.clone());
-        }
-    }
-    let focus_ok = focus
-        .iter()
-        .all(|&k| !flagged.contains(&m.coordinates[k].name));
-    let valid = if focus.is_empty() {
-        flagged.is_empty()
-    } else {
-        focus_ok
-    };
-    let mut exceeding = Map::new();
-    for name in &flagged {
-        let k = m.coordinate_index(name).expect("flagged coordinate");
-        exceeding.insert(name.clone(), json!(residual[k]));
-    }
-    doc.insert(
-        "reconstruction_check".into(),
-        json!({
-            "valid": valid,
-            "valid_means": if focus.is_empty() { "no coordinate's residual at t1 is above the threshold" } else { "no residual at t1 of the swing side's knee, hip and ankle is above the threshold" },
-            "residuals_exceeding_at_t1": exceeding,
-            "analysis": if problem.joint_moments { "net joint moments" } else { "actuators" },
-            "threshold": {"rotational_deg": args.residual_threshold, "translational_m": args.residual_threshold * 0.01},
-            "coordinates_exceeding": flagged,
-            "valid_for_focus_coordinates": focus_ok,
-            "note": "the analysis is valid only where the contributions add up to the observed motion: |observed - sum| at t1 above the threshold is flagged",
-        }),
-    );
-    doc
-}
-
 /// Output of `analyze`: the document and a short summary for a person.
 pub struct AnalyzeOutput {
-    pub document: Value,
+    pub document: AnalyzeDocument,
     pub summary: String,
     pub warnings: Vec<String>,
+}
+
+impl AnalyzeOutput {
+    /// The document as a `serde_json::Value`, for callers that index it by name (tests, tools);
+    /// the CLI and the service write the typed document directly.
+    pub fn document_value(&self) -> Value {
+        serde_json::to_value(&self.document).unwrap_or(Value::Null)
+    }
 }
 
 /// Reads the files of `args` and runs the analysis.
@@ -700,8 +498,6 @@ pub fn analyze(
         .filter_map(|c| m.coordinate_index(c))
         .collect();
 
-    let mut doc = Map::new();
-    doc.insert("generator".into(), json!({"software": "gaitdecomp", "version": env!("CARGO_PKG_VERSION"), "analysis": "induced positions (Anderson, Goldberg, Pandy & Delp 2004)"}));
     let mut warnings = inputs.warnings.clone();
     warnings.extend(chosen.warnings.iter().cloned());
     if let Some(s) = side {
@@ -751,7 +547,12 @@ pub fn analyze(
         }
         None => (None, run_problem_parallel(&jm_problem, args.threads)?),
     };
-    let mut actuator_part: Option<(IaaProblem, IaaRun, InducedPositions)> = None;
+    let options = DecompositionOptions {
+        time_series: args.time_series,
+        velocities: args.velocities,
+        residual_threshold: args.residual_threshold,
+    };
+    let mut actuators: Option<ActuatorPart> = None;
     if let (Some(problem), Some(run)) = (actuator_problem, actuator_run) {
         let ip = positions_of(&problem, &run, args.integration);
         warnings.extend(
@@ -762,14 +563,9 @@ pub fn analyze(
                 .cloned()
                 .collect::<Vec<_>>(),
         );
-        actuator_part = Some((problem, run, ip));
-    }
-    let jm_ip = positions_of(&jm_problem, &jm_run, args.integration);
-
-    // groups
-    let swing = side.unwrap_or(Side::Right);
-    if let Some((problem, run, ip)) = &actuator_part {
-        let spanned = joints_spanned(problem);
+        // groups
+        let swing = side.unwrap_or(Side::Right);
+        let spanned = joints_spanned(&problem);
         let mut muscles = Vec::new();
         let (mut reserves, mut residuals, mut own) = (Vec::new(), Vec::new(), Vec::new());
         for &a in &problem.forces.actuators {
@@ -803,22 +599,14 @@ pub fn analyze(
         } else {
             vec![]
         };
-        let mut part = decomposition_json(problem, run, ip, &groups, &focus, args);
-        for (k, v) in std::mem::take(&mut part) {
-            doc.insert(k, v);
-        }
-        doc.insert("muscle_joints_spanned".into(), json!(spanned));
-        doc.insert(
-            "group_notes".into(),
-            json!(match side {
-                Some(s) => format!("swing limb = side \"{}\", stance limb = other side; trunk muscles (ercspn, intobl, extobl) are in neither limb group; uni/biarticular: number of joints (hip / knee / ankle-foot / back) with |moment arm| > 1e-5 m at t0", s.letter()),
-                None => "no swing side known: limb groups are left out (pass --side)".to_string(),
-            }),
-        );
+        let group_notes = match side {
+            Some(s) => format!("swing limb = side \"{}\", stance limb = other side; trunk muscles (ercspn, intobl, extobl) are in neither limb group; uni/biarticular: number of joints (hip / knee / ankle-foot / back) with |moment arm| > 1e-5 m at t0", s.letter()),
+            None => "no swing side known: limb groups are left out (pass --side)".to_string(),
+        };
         // per unit force (Eq. 11)
         let last = ip.time.len() - 1;
         let span = ip.time[last] - ip.time[0];
-        let mut per = Map::new();
+        let mut per_unit_force = Vec::new();
         for (j, &a) in problem.forces.actuators.iter().enumerate() {
             let fe = &problem.model.forces[a];
             if fe.actuator_kind() != Some("muscle") {
@@ -831,25 +619,35 @@ pub fn analyze(
                     * (ip.time[f + 1] - ip.time[f]);
             }
             let mean = integral / span;
-            let c = run
-                .contributors
+            // (every actuator is a contributor)
+            let Some(c) = run.contributors.iter().position(|c| *c == fe.name) else {
+                continue;
+            };
+            let per_newton = focus
                 .iter()
-                .position(|c| *c == fe.name)
-                .expect("muscle contributor");
-            let mut pn = Map::new();
-            for &k in &focus {
-                pn.insert(
-                    m.coordinates[k].name.clone(),
-                    json!(deg_or_m(m, k, ip.positions[c].frame(last)[k]) / mean),
-                );
-            }
-            per.insert(
+                .map(|&k| {
+                    (
+                        m.coordinates[k].name.clone(),
+                        deg_or_m(m, k, ip.positions[c].frame(last)[k]) / mean,
+                    )
+                })
+                .collect();
+            per_unit_force.push((
                 fe.name.clone(),
-                json!({"mean_force_N": mean, "per_newton": pn}),
-            );
+                PerUnitForce {
+                    mean_force_n: mean,
+                    per_newton: PerNewton(per_newton),
+                },
+            ));
         }
-        doc.insert("per_unit_force_at_t1".into(), json!({"definition": "dq_muscle(t1) / mean force, mean force = trapz(F, t)/(t1-t0) over the frames; units deg/N (rotational)", "muscles": per}));
+        actuators = Some(ActuatorPart {
+            decomposition: Decomposition::new(problem, run, ip, groups, &focus, options),
+            muscle_joints_spanned: spanned,
+            group_notes,
+            per_unit_force,
+        });
     }
+    let jm_ip = positions_of(&jm_problem, &jm_run, args.integration);
     // joint-moment decomposition
     let root_coords: Vec<usize> = (0..m.n_coordinates())
         .filter(|&k| m.joints[m.coordinates[k].joint].parent_body == 0)
@@ -897,84 +695,71 @@ pub fn analyze(
         jm_groups.push((moment(k), vec![moment(k)]));
     }
     jm_groups.retain(|g| !g.1.is_empty());
-    let jm_doc = decomposition_json(&jm_problem, &jm_run, &jm_ip, &jm_groups, &focus, args);
-    if actuator_part.is_none() {
-        for k in ["method", "coordinates", "q0", "qdot0"] {
-            doc.insert(k.into(), jm_doc[k].clone());
-        }
-        doc.insert("per_muscle_results".into(), json!(no_forces_note));
-    }
-    doc.insert("joint_moment_decomposition".into(), Value::Object(jm_doc));
-    doc.insert(
-        "forces".into(),
-        match &estimated {
-            Some(e) => e.report.clone(),
-            None => json!({"estimated": false, "given": forces.is_some()}),
+    let joint_moments = Decomposition::new(jm_problem, jm_run, jm_ip, jm_groups, &focus, options);
+    let forces_block = match &estimated {
+        Some(e) => ForcesBlock::Estimated(e.report.clone()),
+        None => ForcesBlock::NotEstimated {
+            given: forces.is_some(),
         },
-    );
+    };
 
     // events and processing
     let t0 = inputs.kinematics.time[chosen.rows[0]];
-    let t1 = inputs.kinematics.time[*chosen.rows.last().unwrap()];
-    let mut ev = Map::new();
-    ev.insert("side".into(), json!(side.map(|s| s.letter())));
-    ev.insert(
-        "side_inferred_from_ground_reaction".into(),
-        json!(chosen.side_inferred),
-    );
-    ev.insert("t0_s".into(), json!(t0));
-    ev.insert("t1_s".into(), json!(t1));
-    if let Some(sw) = &chosen.swing {
-        ev.insert("t_toe_off_grf_s".into(), json!(sw.toe_off_s));
-        ev.insert("t_heel_strike_grf_s".into(), json!(sw.next_heel_strike_s));
-        ev.insert(
-            "clamped_to_first_frame".into(),
-            json!(sw.clamped_to_first_frame),
-        );
-        ev.insert("notes".into(), json!(sw.notes));
-        ev.insert(
-            "rule".into(),
-            json!(format!(
-                "toe-off: first ground-reaction sample with vertical force <= {} N after stance (stance resumes above {} N); t0 = first kinematics frame at or after it; t1 = {}",
-                args.event_threshold,
-                args.event_threshold + args.event_hysteresis,
-                match args.interval {
-                    Interval::Events { end: EndEvent::HeelStrike } => "last kinematics frame before the next heel strike".to_string(),
-                    _ => match focus_names.first().and_then(|k| flexion_sign_of(m, k)) {
-                        Some(f) => format!("frame of {} {} (peak knee flexion; in this model {}) before the next heel strike", f.peak_word(), f.coordinate, f.convention()),
-                        None => "frame of peak knee flexion before the next heel strike".to_string(),
-                    },
-                }
-            )),
-        );
-    } else {
-        ev.insert("rule".into(), json!(chosen.rule));
-    }
-    doc.insert("events".into(), Value::Object(ev));
-    doc.insert(
-        "processing".into(),
-        json!({
-            "kinematics": inputs.processing,
-            "angle_unit_of_files": inputs.kinematics.angle_unit.unit.as_str(),
-            "frame_stride_rows": args.stride.max(1),
-            "frames": chosen.rows.len(),
-            "contact": inputs.settings.model.as_str(),
-            "integration": args.integration.as_str(),
-        }),
-    );
-    doc.insert("warnings".into(), json!(warnings));
-    // The reconstruction check first: a failed check must be impossible to miss.
-    let check = match doc.get("reconstruction_check") {
-        Some(c) => c.clone(),
-        None => doc["joint_moment_decomposition"]["reconstruction_check"].clone(),
+    let t1 = inputs.kinematics.time[chosen.rows[chosen.rows.len() - 1]];
+    let rule = match &chosen.swing {
+        Some(_) => format!(
+            "toe-off: first ground-reaction sample with vertical force <= {} N after stance (stance resumes above {} N); t0 = first kinematics frame at or after it; t1 = {}",
+            args.event_threshold,
+            args.event_threshold + args.event_hysteresis,
+            match args.interval {
+                Interval::Events { end: EndEvent::HeelStrike } => "last kinematics frame before the next heel strike".to_string(),
+                _ => match focus_names.first().and_then(|k| flexion_sign_of(m, k)) {
+                    Some(f) => format!("frame of {} {} (peak knee flexion; in this model {}) before the next heel strike", f.peak_word(), f.coordinate, f.convention()),
+                    None => "frame of peak knee flexion before the next heel strike".to_string(),
+                },
+            }
+        ),
+        None => chosen.rule.clone(),
     };
-    let mut top = Map::new();
-    top.insert("reconstruction_check".into(), check);
-    doc.remove("reconstruction_check");
-    top.extend(doc);
-    let document = Value::Object(top);
+    let events = Events {
+        side: side.map(|s| s.letter()),
+        side_inferred: chosen.side_inferred,
+        t0_s: t0,
+        t1_s: t1,
+        swing: chosen.swing.as_ref().map(|sw| SwingEvents {
+            toe_off_s: sw.toe_off_s,
+            heel_strike_s: sw.next_heel_strike_s,
+            clamped_to_first_frame: sw.clamped_to_first_frame,
+            notes: sw.notes.clone(),
+        }),
+        rule,
+    };
+    let processing = Processing {
+        kinematics: inputs.processing.clone(),
+        angle_unit_of_files: inputs.kinematics.angle_unit.unit.as_str(),
+        frame_stride_rows: args.stride.max(1),
+        frames: chosen.rows.len(),
+        contact: inputs.settings.model.as_str(),
+        integration: args.integration.as_str(),
+    };
+    let document = AnalyzeDocument {
+        actuators,
+        joint_moments,
+        no_forces_note,
+        forces: forces_block,
+        events,
+        processing,
+        warnings: warnings.clone(),
+    };
     let knee_flexion = focus_names.first().and_then(|k| flexion_sign_of(m, k));
-    let mut summary = summary_text(&document, side, &focus_names, knee_flexion.as_ref());
+    let mut summary = summary_text(
+        &document,
+        m,
+        side,
+        &focus_names,
+        knee_flexion.as_ref(),
+        estimated.as_ref(),
+    );
     if let Some(line) = failed_check_line(&document, m, &focus_names) {
         summary = format!("{line}\n{summary}");
     }
@@ -986,24 +771,21 @@ pub fn analyze(
 }
 
 /// The summary's first line when the reconstruction check failed.
-fn failed_check_line(doc: &Value, m: &Model, focus: &[String]) -> Option<String> {
-    let c = &doc["reconstruction_check"];
-    if c["valid"].as_bool() != Some(false) {
+fn failed_check_line(doc: &AnalyzeDocument, m: &Model, focus: &[String]) -> Option<String> {
+    let c = doc.checked();
+    if c.valid() {
         return None;
     }
-    let threshold = c["threshold"]["rotational_deg"]
-        .as_f64()
-        .unwrap_or(f64::NAN);
-    let exceeding = c["residuals_exceeding_at_t1"].as_object()?;
+    let threshold = c.threshold_deg();
+    let exceeding = c.exceeding();
     // The coordinates the validity is about first (the swing side's), then how many more.
-    let shown: Vec<&String> = exceeding
-        .keys()
-        .filter(|k| focus.is_empty() || focus.contains(k))
+    let shown: Vec<&(&str, f64)> = exceeding
+        .iter()
+        .filter(|(k, _)| focus.is_empty() || focus.iter().any(|f| f == k))
         .collect();
     let parts: Vec<String> = shown
         .iter()
-        .map(|name| {
-            let v = exceeding[name.as_str()].as_f64().unwrap_or(f64::NAN);
+        .map(|&&(name, v)| {
             let rotational = m
                 .coordinate_index(name)
                 .is_none_or(|k| m.coordinates[k].is_rotational);
@@ -1032,31 +814,30 @@ fn failed_check_line(doc: &Value, m: &Model, focus: &[String]) -> Option<String>
 /// The paper's Fig. 1 terms for the swing knee, as text: each value in the model's sign with the
 /// movement it is in words ("flexion"/"extension", by the model's convention, stated once).
 fn summary_text(
-    doc: &Value,
+    doc: &AnalyzeDocument,
+    m: &Model,
     side: Option<Side>,
     focus: &[String],
     flexion: Option<&FlexionSign>,
+    estimated: Option<&EstimatedForces>,
 ) -> String {
     let Some(s) = side else {
         return "no swing side: pass --side r|l for the paper-style summary".to_string();
     };
     let knee = &focus[0];
+    let knee_index = m.coordinate_index(knee);
     // by actuator when forces were given, else by net joint moment
-    let g = if doc["grouped_at_t1"][knee].is_null() {
-        &doc["joint_moment_decomposition"]["grouped_at_t1"][knee]
-    } else {
-        &doc["grouped_at_t1"][knee]
+    let top = doc.top();
+    let g = match (&doc.actuators, knee_index) {
+        (Some(a), Some(k)) if a.decomposition.has_grouped(k) => Some((&a.decomposition, k)),
+        (_, Some(k)) if doc.joint_moments.has_grouped(k) => Some((&doc.joint_moments, k)),
+        _ => None,
     };
-    let Some(flexion) = flexion.filter(|_| !g.is_null()) else {
+    let (Some(flexion), Some((g, k))) = (flexion, g) else {
         return format!("{knee} not in the model: no summary");
     };
-    let k = doc["coordinates"]
-        .as_array()
-        .and_then(|a| a.iter().position(|c| c == knee.as_str()));
-    let q0 = k
-        .map(|k| doc["q0"][k].as_f64().unwrap_or(f64::NAN))
-        .unwrap_or(f64::NAN);
-    let get = |name: &str| g[name].as_f64();
+    let q0 = top.q0(k);
+    let get = |name: &str| g.grouped_value(k, name);
     let line = |label: &str, v: Option<f64>| {
         v.map(|v| {
             // no movement named for what prints as 0.00
@@ -1071,8 +852,8 @@ fn summary_text(
     let mut out = format!(
         "Induced knee motion, {} side swing, {:.3}–{:.3} s; in this model {}\n",
         s.letter(),
-        doc["method"]["t0_s"].as_f64().unwrap_or(f64::NAN),
-        doc["method"]["t1_s"].as_f64().unwrap_or(f64::NAN),
+        top.interval().0,
+        top.interval().1,
         flexion.convention()
     );
     if let Some(note) = flexion.note() {
@@ -1124,19 +905,17 @@ fn summary_text(
     ] {
         out += &line(label, get(key));
     }
-    let jm = &doc["joint_moment_decomposition"]["grouped_at_t1"][knee];
     let ankle = format!("ankle_angle_{}_moment", s.letter());
-    if let Some(v) = jm[&ankle].as_f64() {
+    if let Some(v) = doc.joint_moments.grouped_value(k, &ankle) {
         out += &line("net ankle moment (swing)", Some(v));
     }
     out += &line("residual (observed − sum)", get("residual"));
-    let f = &doc["forces"];
-    if f["estimated"] == true {
+    if let Some(e) = estimated {
         out += &format!(
             "  muscle forces ESTIMATED by static optimization (not measured): {} of {} frames at a verified optimum; reserves and residuals carry up to {:.0} % of the joint moments (forces)\n",
-            f["optimal_frames"],
-            f["frames"],
-            100.0 * f["reserve_share"]["max"].as_f64().unwrap_or(f64::NAN)
+            e.optimal_frames,
+            e.frames,
+            100.0 * e.reserve_share_max
         );
     }
     out

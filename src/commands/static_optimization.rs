@@ -135,6 +135,11 @@ pub struct EstimatedForces {
     /// activations and forces per frame.
     pub report: Value,
     pub warnings: Vec<String>,
+    /// Of `report`, what the analyses' summaries quote: frames solved, of them at a verified
+    /// optimum, and the reserves' largest share of the joint moments.
+    pub frames: usize,
+    pub optimal_frames: usize,
+    pub reserve_share_max: f64,
 }
 
 /// Runs static optimization at `rows` of `inputs` and returns its forces for an analysis of
@@ -247,6 +252,9 @@ pub fn estimated_forces(inputs: &TrialInputs, rows: &[usize]) -> Result<Estimate
         storage,
         report,
         warnings,
+        frames: frames.len(),
+        optimal_frames: optimal,
+        reserve_share_max: max_share,
     })
 }
 

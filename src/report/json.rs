@@ -1,12 +1,13 @@
 //! Writing JSON documents from typed values, with the bytes `serde_json::Value` gave.
 //!
 //! The documents used to be `Value` trees (serde_json with `preserve_order`): an object's keys
-//! in insertion order, a key inserted twice keeping its first place and its last value, f64
-//! through ryu, NaN and ±∞ as `null`. The typed documents are written straight from the
-//! results instead (no tree: ~3,000 numbers a frame would each be a heap node), and reproduce
-//! exactly that: serde_json's serializer writes a non-finite f64 as `null` and a finite one with
-//! ryu, as it does a `Value::Number`; what is left to keep is the object semantics, which
-//! [`KeyPlan`] gives objects keyed by names (coordinates, contributors, bodies, …).
+//! in insertion order, a key inserted twice keeping its first place and its last value, f64 in
+//! serde_json's shortest round-trip form, NaN and ±∞ as `null`. The typed documents are written
+//! straight from the results instead (no tree: ~3,000 numbers a frame would each be a heap
+//! node), and reproduce exactly that: serde_json's serializer writes a non-finite f64 as `null`
+//! and a finite one with the same float formatter (zmij in serde_json 1.0.157, ryu before) as
+//! it writes a `Value::Number`; what is left to keep is the object semantics, which [`KeyPlan`]
+//! gives objects keyed by names (coordinates, contributors, bodies, …).
 
 use std::collections::HashMap;
 use std::io::Write;

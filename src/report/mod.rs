@@ -2,5 +2,6 @@
 //! written by serde from typed values (`json.rs`: the conventions they keep).
 
 pub mod iaa;
+pub mod induced_positions;
 pub mod json;
 pub mod primitives;

@@ -136,21 +136,17 @@ fn computed_by(p: &Prepared) -> Value {
     })
 }
 
-fn with_computed_by(mut doc: Value, p: &Prepared) -> Value {
-    if let Value::Object(m) = &mut doc {
-        m.insert("computed_by".into(), computed_by(p));
-    }
-    doc
-}
-
 /// The induced position analysis of a valid job.
-pub fn run_positions(job: PositionsJob) -> Result<Value, ApiError> {
+pub fn run_positions(job: PositionsJob) -> Result<Vec<u8>, ApiError> {
     let p = &job.prepared;
     let out = analyze(&p.inputs, p.forces.as_ref(), &job.overrides, &job.args).map_err(|e| {
         let at = locate(&e, p.options_at);
         ApiError::library(e, at)
     })?;
-    Ok(with_computed_by(out.document, p))
+    Ok(serialised(&WithComputedBy {
+        doc: &out.document,
+        computed_by: computed_by(p),
+    }))
 }
 
 /// The induced acceleration analysis of a valid job, serialised (the typed document is written
@@ -251,12 +247,9 @@ pub async fn induced_positions(
         body,
         |st, bytes| {
             let req: PositionsRequest = parse_json(bytes)?;
-            run_positions(req.into_job(&st.registry, &st.limits())?).map(|d| serialised(&d))
+            run_positions(req.into_job(&st.registry, &st.limits())?)
         },
-        |st, parts| {
-            run_positions(parts.into_positions_job(&st.registry, &st.limits())?)
-                .map(|d| serialised(&d))
-        },
+        |st, parts| run_positions(parts.into_positions_job(&st.registry, &st.limits())?),
     )
     .await
 }
