@@ -36,12 +36,12 @@ struct Cli {
 }
 
 /// A command's JSON document: typed (the analyses' documents, written straight from the
-/// results) or a `Value` (the small ones).
+/// results; boxed, they are large and there is one per process) or a `Value` (the small ones).
 enum Document {
     Value(serde_json::Value),
-    Iaa(iaa::IaaOutput),
-    Evaluate(evaluate::EvaluateOutput),
-    Analyze(gaitdecomp::report::induced_positions::AnalyzeDocument),
+    Iaa(Box<iaa::IaaOutput>),
+    Evaluate(Box<evaluate::EvaluateOutput>),
+    Analyze(Box<gaitdecomp::report::induced_positions::AnalyzeDocument>),
 }
 
 /// Writes a command's document to stdout (buffered, locked once). An analysis' document is
@@ -496,9 +496,9 @@ fn main() -> ExitCode {
             times,
             angles: angle_unit(angles),
         })
-        .map(|(d, w)| (Document::Evaluate(d), w)),
+        .map(|(d, w)| (Document::Evaluate(Box::new(d)), w)),
         Command::Iaa { iaa, threads } => {
-            iaa::run(&iaa.into_args(), threads).map(|(o, w)| (Document::Iaa(o), w))
+            iaa::run(&iaa.into_args(), threads).map(|(o, w)| (Document::Iaa(Box::new(o)), w))
         }
         Command::Analyze {
             iaa,
@@ -567,7 +567,7 @@ fn main() -> ExitCode {
                 })
                 .map(|o| {
                     eprint!("{}", o.summary);
-                    (Document::Analyze(o.document), o.warnings)
+                    (Document::Analyze(Box::new(o.document)), o.warnings)
                 })
             })
         }

@@ -54,11 +54,14 @@ pub struct FramePrimitives {
     inverse_dynamics: Option<Vec<f64>>,
     /// In file order.
     joints: Vec<JointPose>,
-    /// `knee_<side>` and its entries (each a 3-vector or a row-major 3 × 3 matrix).
-    knees: Vec<(String, Vec<(String, Vec<f64>)>)>,
+    /// `knee_<side>` and its entries.
+    knees: Vec<(String, KneeEntries)>,
     /// In the order of `Model::paths`.
     muscles: Vec<MusclePrimitives>,
 }
+
+/// A knee's entries by name: each a 3-vector or a row-major 3 × 3 matrix.
+type KneeEntries = Vec<(String, Vec<f64>)>;
 
 #[derive(Debug, Clone, Serialize)]
 struct BodyPose {
