@@ -1,6 +1,6 @@
 //! The `gaitdecomp` command line: a thin shell over the library.
 
-use std::io::Write;
+use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -16,6 +16,7 @@ use gaitdecomp::commands::evaluate::{self, EvaluateArgs};
 use gaitdecomp::commands::iaa::{self, IaaArgs};
 use gaitdecomp::commands::static_optimization::{self, StaticOptimizationArgs};
 use gaitdecomp::report::html;
+use gaitdecomp::report::json::{self, Layout};
 use gaitdecomp::trial::angle_units::AngleUnit;
 
 #[derive(Parser)]
@@ -27,6 +28,42 @@ use gaitdecomp::trial::angle_units::AngleUnit;
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// Write the JSON document indented, one value per line (the default when stdout is a terminal)
+    #[arg(long, global = true, conflicts_with = "compact")]
+    pretty: bool,
+    /// Write the JSON document on one line, without whitespace (the default when stdout is a file or a pipe)
+    #[arg(long, global = true)]
+    compact: bool,
+}
+
+/// A command's JSON document: typed (the analyses' documents, written straight from the
+/// results; boxed, they are large and there is one per process) or a `Value` (the small ones).
+enum Document {
+    Value(serde_json::Value),
+    Iaa(Box<iaa::IaaOutput>),
+    Evaluate(Box<evaluate::EvaluateOutput>),
+    Analyze(Box<gaitdecomp::report::induced_positions::AnalyzeDocument>),
+}
+
+/// Writes a command's document to stdout (buffered, locked once). An analysis' document is
+/// ~100 kB a frame: written pretty to a file, most of its bytes and time are indentation.
+fn write_document(doc: &Document, layout: Layout) -> Result<(), String> {
+    let out = std::io::stdout().lock();
+    let written = match doc {
+        Document::Value(v) => json::write_document(v, out, layout),
+        Document::Iaa(o) => {
+            let d = o.document().map_err(|e| format!("error: {e}"))?;
+            json::write_document(&d, out, layout)
+        }
+        Document::Evaluate(e) => json::write_document(e, out, layout),
+        Document::Analyze(a) => json::write_document(a, out, layout),
+    };
+    // A full disk or a closed file: the document is incomplete, so say so; a reader that
+    // stopped reading (`| head`) has what it wanted, as before: exit status 1, no message.
+    written.map_err(|e| match e.kind() {
+        std::io::ErrorKind::BrokenPipe => String::new(),
+        _ => format!("error: writing the document to stdout: {e}"),
+    })
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -461,7 +498,14 @@ fn serve(f: ServeFlags) -> ExitCode {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    let result = match cli.command {
+    let layout = if cli.pretty {
+        Layout::Pretty
+    } else if cli.compact || !std::io::stdout().is_terminal() {
+        Layout::Compact
+    } else {
+        Layout::Pretty
+    };
+    let result: Result<(Document, Vec<String>), gaitdecomp::Error> = match cli.command {
         Command::Serve(flags) => return serve(flags),
         Command::Evaluate {
             model,
@@ -479,8 +523,11 @@ fn main() -> ExitCode {
             actuators,
             times,
             angles: angle_unit(angles),
-        }),
-        Command::Iaa { iaa, threads } => iaa::run(&iaa.into_args(), threads),
+        })
+        .map(|(d, w)| (Document::Evaluate(Box::new(d)), w)),
+        Command::Iaa { iaa, threads } => {
+            iaa::run(&iaa.into_args(), threads).map(|(o, w)| (Document::Iaa(Box::new(o)), w))
+        }
         Command::Analyze {
             iaa,
             side,
@@ -564,12 +611,19 @@ fn main() -> ExitCode {
                 eprint!("{}", o.summary);
                 let mut doc = o.document;
                 if let Some(path) = &report {
-                    write_report(path, &doc, &inputs.model, model_file, trial_file)?;
+                    let value = serde_json::to_value(&doc).map_err(|e| {
+                        gaitdecomp::Error::from(gaitdecomp::InputError::new(
+                            "report-failed",
+                            e.to_string(),
+                        ))
+                    })?;
+                    write_report(path, &value, &inputs.model, model_file, trial_file)?;
                 }
                 if no_time_series {
-                    html::without_time_series(&mut doc);
+                    // the reconstruction's series were for the report; stdout asked for none
+                    doc.write_series(analyze::SeriesKept::None);
                 }
-                Ok((doc, o.warnings))
+                Ok((Document::Analyze(Box::new(doc)), o.warnings))
             })
         }
         Command::StaticOptimization {
@@ -601,14 +655,18 @@ fn main() -> ExitCode {
             angles: angle_unit(angles),
             sto,
             activation_exponent: Some(activation_exponent),
-        }),
-        Command::MakeFixture { out, force } => make_fixture(&out, force),
+        })
+        .map(|(d, w)| (Document::Value(d), w)),
+        Command::MakeFixture { out, force } => {
+            make_fixture(&out, force).map(|(d, w)| (Document::Value(d), w))
+        }
         Command::BenchIaa {
             iaa,
             threads,
             seconds,
             repetitions,
-        } => bench::run_iaa(&iaa.into_args(), threads, seconds, repetitions).map(|v| (v, vec![])),
+        } => bench::run_iaa(&iaa.into_args(), threads, seconds, repetitions)
+            .map(|v| (Document::Value(v), vec![])),
         Command::Bench {
             model,
             kinematics,
@@ -622,21 +680,22 @@ fn main() -> ExitCode {
             seconds,
             repetitions,
         })
-        .map(|v| (v, vec![])),
+        .map(|v| (Document::Value(v), vec![])),
     };
     match result {
         Ok((doc, warnings)) => {
             for w in warnings {
                 eprintln!("warning: {w}");
             }
-            let mut out = std::io::stdout().lock();
-            if serde_json::to_writer_pretty(&mut out, &doc)
-                .and_then(|_| writeln!(out).map_err(serde_json::Error::io))
-                .is_err()
-            {
-                return ExitCode::from(1);
+            match write_document(&doc, layout) {
+                Ok(()) => ExitCode::SUCCESS,
+                Err(message) => {
+                    if !message.is_empty() {
+                        eprintln!("{message}");
+                    }
+                    ExitCode::from(1)
+                }
             }
-            ExitCode::SUCCESS
         }
         Err(e) => {
             eprintln!("error: {e}");

@@ -1,5 +1,9 @@
-//! Reports: JSON documents built from library results (shared by the CLI and the service), and
-//! the HTML gait report drawn from the induced-positions document (`html`).
+//! Reports: JSON documents built from library results (shared by the CLI and the service),
+//! written by serde from typed values (`json.rs`: the conventions they keep), and the HTML gait
+//! report drawn from the induced-positions document (`html`).
 
 pub mod html;
+pub mod iaa;
+pub mod induced_positions;
+pub mod json;
 pub mod primitives;

@@ -13,7 +13,7 @@ use axum::response::{IntoResponse, Response};
 use serde_json::{json, Value};
 
 use crate::commands::analyze::{analyze, analyze_keeping, SeriesKept};
-use crate::commands::iaa::{problem_for_rows, report, run_problem_parallel, select_rows};
+use crate::commands::iaa::{problem_for_rows, run_problem_parallel, select_rows, IaaDocument};
 use crate::commands::static_optimization::estimated_forces;
 use crate::report::html;
 use crate::service::accept::negotiate;
@@ -139,21 +139,18 @@ fn computed_by(p: &Prepared) -> Value {
     })
 }
 
-fn with_computed_by(mut doc: Value, p: &Prepared) -> Value {
-    if let Value::Object(m) = &mut doc {
-        m.insert("computed_by".into(), computed_by(p));
-    }
-    doc
-}
-
-/// The induced position analysis of a valid job.
-pub fn run_positions(job: PositionsJob) -> Result<Value, ApiError> {
+/// The induced position analysis of a valid job, serialised (the typed document is written
+/// from the results, with no tree between).
+pub fn run_positions(job: PositionsJob) -> Result<Vec<u8>, ApiError> {
     let p = &job.prepared;
     let out = analyze(&p.inputs, p.forces.as_ref(), &job.overrides, &job.args).map_err(|e| {
         let at = locate(&e, p.options_at);
         ApiError::library(e, at)
     })?;
-    Ok(with_computed_by(out.document, p))
+    Ok(serialised(&WithComputedBy {
+        doc: &out.document,
+        computed_by: computed_by(p),
+    }))
 }
 
 /// What the HTML report names the model and the trial by: the multipart parts' file names
@@ -187,15 +184,16 @@ pub fn run_positions_report(job: PositionsJob, names: ReportNames) -> Result<Vec
         .trial
         .unwrap_or_else(|| "kinematics sent in the request (no file name)".to_string());
     let ctx = html::Context::for_model(&p.inputs.model, model, trial);
-    html::render(&out.document, &ctx)
+    html::render(&out.document_value(), &ctx)
         .map(String::into_bytes)
         .map_err(|e| ApiError::Internal {
             detail: format!("the report could not be drawn: {e}"),
         })
 }
 
-/// The induced acceleration analysis of a valid job.
-pub fn run_iaa(job: IaaJob) -> Result<Value, ApiError> {
+/// The induced acceleration analysis of a valid job, serialised (the typed document is written
+/// from the results, with no tree between).
+pub fn run_iaa(job: IaaJob) -> Result<Vec<u8>, ApiError> {
     let p = &job.prepared;
     let lib = |e: crate::Error| {
         let at = locate(&e, p.options_at);
@@ -211,13 +209,27 @@ pub fn run_iaa(job: IaaJob) -> Result<Value, ApiError> {
     let forces = p.forces.as_ref().or(estimated.as_ref().map(|e| &e.storage));
     let mut problem = problem_for_rows(&p.inputs, rows, forces, job.joint_moments).map_err(lib)?;
     let run = run_problem_parallel(&problem, 1).map_err(lib)?;
-    let mut doc = report(&problem, &run);
-    if let (Some(e), Value::Object(d)) = (estimated, &mut doc) {
-        problem.warnings.extend(e.warnings);
-        d.insert("forces".into(), e.report);
-        d.insert("warnings".into(), json!(problem.warnings));
+    if let Some(e) = &estimated {
+        problem.warnings.extend(e.warnings.iter().cloned());
     }
-    Ok(with_computed_by(doc, p))
+    let doc =
+        IaaDocument::new(&problem, &run, estimated.as_ref().map(|e| &e.report)).map_err(lib)?;
+    Ok(serialised(&WithComputedBy {
+        doc: &doc,
+        computed_by: computed_by(p),
+    }))
+}
+
+/// A document with the service's `computed_by` last.
+#[derive(serde::Serialize)]
+struct WithComputedBy<'a, T: serde::Serialize> {
+    #[serde(flatten)]
+    doc: &'a T,
+    computed_by: Value,
+}
+
+fn serialised<T: serde::Serialize + ?Sized>(doc: &T) -> Vec<u8> {
+    serde_json::to_vec(doc).unwrap_or_default()
 }
 
 /// The media types of the analysis routes' answers, the default first.
@@ -293,10 +305,6 @@ async fn analysis(
     Ok(r)
 }
 
-fn json_of(doc: Result<Value, ApiError>) -> Result<Vec<u8>, ApiError> {
-    doc.map(|d| serde_json::to_vec(&d).unwrap_or_default())
-}
-
 pub async fn induced_positions(
     State(state): State<Arc<AppState>>,
     headers: HeaderMap,
@@ -319,7 +327,7 @@ pub async fn induced_positions(
                     },
                 )
             } else {
-                json_of(run_positions(job))
+                run_positions(job)
             }
         },
         |st, parts, answer| {
@@ -331,7 +339,7 @@ pub async fn induced_positions(
             if answer == "text/html" {
                 run_positions_report(job, names)
             } else {
-                json_of(run_positions(job))
+                run_positions(job)
             }
         },
     )
@@ -350,9 +358,9 @@ pub async fn induced_accelerations(
         JSON_ONLY,
         |st, bytes, _| {
             let req: IaaRequest = parse_json(bytes)?;
-            json_of(run_iaa(req.into_job(&st.registry, &st.limits())?))
+            run_iaa(req.into_job(&st.registry, &st.limits())?)
         },
-        |st, parts, _| json_of(run_iaa(parts.into_iaa_job(&st.registry, &st.limits())?)),
+        |st, parts, _| run_iaa(parts.into_iaa_job(&st.registry, &st.limits())?),
     )
     .await
 }
