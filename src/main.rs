@@ -325,6 +325,9 @@ enum Command {
         /// Objective exponent p: minimise the sum of |activation|^p (OpenSim's activation_exponent). 2, OpenSim's default, is the exact QP; other values in (1, 10] are solved with power cones and their KKT conditions verified per frame
         #[arg(long, default_value_t = 2.0)]
         activation_exponent: f64,
+        /// Beyond OpenSim: include each muscle's elastic passive fiber force (rigid tendon: known from the path) as a known force on the right-hand side; each muscle's force is then activation·Fmax + its passive force, reported separately per frame (passive_force)
+        #[arg(long)]
+        passive_fiber_force: bool,
     },
     /// Write the built-in model's swing fixture trial (OpenSim files + JSON) into a folder.
     MakeFixture {
@@ -587,6 +590,7 @@ fn main() -> ExitCode {
             angles,
             sto,
             activation_exponent,
+            passive_fiber_force,
         } => static_optimization::run(&StaticOptimizationArgs {
             model,
             actuators,
@@ -601,6 +605,7 @@ fn main() -> ExitCode {
             angles: angle_unit(angles),
             sto,
             activation_exponent: Some(activation_exponent),
+            passive_fiber_force,
         }),
         Command::MakeFixture { out, force } => make_fixture(&out, force),
         Command::BenchIaa {

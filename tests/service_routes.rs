@@ -1070,11 +1070,11 @@ fn answers_are_compressed_when_the_client_accepts_gzip() {
     let zipped = post(Some("gzip"));
     assert_eq!(zipped.status(), 200);
     assert_eq!(zipped.headers()["content-encoding"], "gzip");
-    assert!(zipped
-        .headers()
-        .get_all("vary")
-        .iter()
-        .any(|v| v.to_str().unwrap().to_ascii_lowercase().contains("accept-encoding")));
+    assert!(zipped.headers().get_all("vary").iter().any(|v| v
+        .to_str()
+        .unwrap()
+        .to_ascii_lowercase()
+        .contains("accept-encoding")));
     let bytes = zipped.bytes().unwrap();
     let mut text = Vec::new();
     flate2::read::GzDecoder::new(&bytes[..])

@@ -37,6 +37,9 @@ pub struct StaticOptimizationArgs {
     pub sto: Option<PathBuf>,
     /// The objective's exponent p (Σ|x|^p); None: 2, OpenSim's default (the exact QP).
     pub activation_exponent: Option<f64>,
+    /// Include each muscle's elastic passive fiber force (rigid tendon) as a known force
+    /// (beyond OpenSim; off by default): `force` is then a·Fmax + F_passive.
+    pub passive_fiber_force: bool,
 }
 
 /// One solved frame and the row it was solved at.
@@ -52,6 +55,8 @@ pub struct StaticOptimizationRun {
     pub frames: Vec<SolvedFrame>,
     /// The objective's exponent p (Σ|x|^p).
     pub activation_exponent: f64,
+    /// Whether the muscles' passive fiber forces were included.
+    pub passive_fiber_force: bool,
 }
 
 /// Reads the inputs: q and u as given with u̇ from the spline of u (OpenSim's own), or q, u
@@ -104,13 +109,27 @@ pub fn solve_with_exponent(
     times: &[f64],
     p: f64,
 ) -> Result<StaticOptimizationRun, Error> {
+    solve_with_options(inputs, from, to, times, p, false)
+}
+
+/// [`solve_with_exponent`], with the muscles' passive fiber forces as known forces when
+/// `passive` is true.
+pub fn solve_with_options(
+    inputs: TrialInputs,
+    from: Option<f64>,
+    to: Option<f64>,
+    times: &[f64],
+    p: f64,
+    passive: bool,
+) -> Result<StaticOptimizationRun, Error> {
     let rows = select_rows(&inputs.kinematics, from, to, times)?;
-    let (actuators, frames) = solve_rows_with_exponent(&inputs, &rows, p)?;
+    let (actuators, frames) = solve_rows_with_options(&inputs, &rows, p, passive)?;
     Ok(StaticOptimizationRun {
         inputs,
         actuators,
         frames,
         activation_exponent: p,
+        passive_fiber_force: passive,
     })
 }
 
@@ -129,6 +148,17 @@ pub fn solve_rows_with_exponent(
     rows: &[usize],
     p: f64,
 ) -> Result<(Vec<usize>, Vec<SolvedFrame>), Error> {
+    solve_rows_with_options(inputs, rows, p, false)
+}
+
+/// [`solve_rows_with_exponent`], with the muscles' passive fiber forces as known forces when
+/// `passive` is true.
+pub fn solve_rows_with_options(
+    inputs: &TrialInputs,
+    rows: &[usize],
+    p: f64,
+    passive: bool,
+) -> Result<(Vec<usize>, Vec<SolvedFrame>), Error> {
     let kin = &inputs.kinematics;
     let span = [kin.time[rows[0]], kin.time[rows[rows.len() - 1]]];
     let loads = LoadSplines::fit(&inputs.model, &inputs.external, span)?;
@@ -138,7 +168,9 @@ pub fn solve_rows_with_exponent(
         .expect("static optimization inputs have u̇");
     let mut optimizer = StaticOptimizer::new(&inputs.model)?
         .with_activation_exponent(p)
-        .map_err(|e| e.at("--activation-exponent"))?;
+        .map_err(|e| e.at("--activation-exponent"))?
+        .with_passive_fiber_force(passive)
+        .map_err(|e| e.at("--passive-fiber-force"))?;
     let mut poses = Data::new(&inputs.model);
     let (mut applied, mut norms) = (Vec::new(), Vec::new());
     let mut frames = Vec::with_capacity(rows.len());
@@ -283,12 +315,13 @@ pub fn estimated_forces(inputs: &TrialInputs, rows: &[usize]) -> Result<Estimate
 /// Reads, solves, reports (and writes the .sto files when asked).
 pub fn run(args: &StaticOptimizationArgs) -> Result<(Value, Vec<String>), Error> {
     let inputs = read(args)?;
-    let run = solve_with_exponent(
+    let run = solve_with_options(
         inputs,
         args.from,
         args.to,
         &args.times,
         args.activation_exponent.unwrap_or(2.0),
+        args.passive_fiber_force,
     )?;
     let mut warnings = run.inputs.warnings.clone();
     let not_optimal = run
@@ -405,6 +438,7 @@ pub fn report(run: &StaticOptimizationRun) -> Value {
                 "kinematics_row": sf.row,
                 "activation": f.activation,
                 "force": f.force,
+                "passive_force": f.passive_force,
                 "max_force": f.max_force,
                 "objective": f.objective,
                 "objective_muscles": f.objective_muscles,
@@ -431,6 +465,8 @@ pub fn report(run: &StaticOptimizationRun) -> Value {
                     "active_force_length_multiplier": muscle_field(&|c| c.capacity.active_force_length),
                     "force_velocity_multiplier": muscle_field(&|c| c.capacity.force_velocity),
                     "max_active_force_N": muscle_field(&|c| Some(c.capacity.max_force)),
+                    "passive_force_length_multiplier": muscle_field(&|c| c.passive.map(|p| p.multiplier)),
+                    "passive_fiber_force_along_tendon_N": muscle_field(&|c| c.passive.map(|p| p.force_along_tendon)),
                 },
             })
         })
@@ -453,13 +489,29 @@ pub fn report(run: &StaticOptimizationRun) -> Value {
             "clarabel with power cones (interior point), then Newton's method on the KKT conditions of its active set, verified (see convergence)",
         )
     };
+    let passive = run.passive_fiber_force;
+    let (constraints, force_note, not_included) = if passive {
+        (
+            "sum_i R_i Fmax_i x_i = M u̇ − G − C − F_ext − F_passive − sum_m R_m F_PE,m on every coordinate, F_PE,m each muscle's elastic passive fiber force along the tendon with a rigid tendon (beyond OpenSim: --passive-fiber-force)",
+            "x Fmax + the muscle's passive fiber force (passive_force, per frame; 0 for other actuators); the _force.sto file too",
+            json!(["fiber damping", "tendon compliance", "muscle states"]),
+        )
+    } else {
+        (
+            "sum_i R_i Fmax_i x_i = M u̇ − G − C − F_ext − F_passive on every coordinate",
+            "x Fmax (passive_force is 0: --passive-fiber-force was off, as OpenSim)",
+            json!(["passive fiber force", "tendon compliance", "muscle states"]),
+        )
+    };
     json!({
         "generator": {"software": "gaitdecomp", "version": env!("CARGO_PKG_VERSION"), "analysis": "static optimization"},
         "settings": {
             "objective": objective,
-            "constraints": "sum_i R_i Fmax_i x_i = M u̇ − G − C − F_ext − F_passive on every coordinate",
+            "constraints": constraints,
+            "passive_fiber_force": passive,
             "max_force": "muscles: OpenSim's calcInextensibleTendonActiveFiberForce(state, 1) (use_muscle_physiology): the rigid-tendon active fiber force at activation 1, along the tendon for Thelen2003Muscle and Millard2012EquilibriumMuscle, the fiber's own for DeGrooteFregly2016Muscle (as OpenSim returns it); other actuators: optimal_force",
-            "not_included": ["passive fiber force", "tendon compliance", "muscle states"],
+            "force": force_note,
+            "not_included": not_included,
             "solver": solver,
             "kinematics": run.inputs.processing,
         },

@@ -60,6 +60,16 @@ pub struct MillardCurves {
     pub max_eccentric_velocity_force_multiplier: f64,
     pub concentric_curviness: f64,
     pub eccentric_curviness: f64,
+    /// FiberForceLengthCurve (the passive fiber force–length curve, used only with static
+    /// optimization's passive fiber force option): `strain_at_zero_force` [0],
+    /// `strain_at_one_norm_force` [0.7], and the optional `stiffness_at_low_force`,
+    /// `stiffness_at_one_norm_force`, `curviness` (all three or none; none: OpenSim computes
+    /// 0.2, 2 / (e1 − e0) and 0.75).
+    pub passive_strain_at_zero_force: f64,
+    pub passive_strain_at_one_norm_force: f64,
+    pub passive_stiffness_at_low_force: Option<f64>,
+    pub passive_stiffness_at_one_norm_force: Option<f64>,
+    pub passive_curviness: Option<f64>,
 }
 
 impl Default for MillardCurves {
@@ -84,21 +94,32 @@ impl Default for MillardCurves {
             max_eccentric_velocity_force_multiplier: 1.4,
             concentric_curviness: 0.6,
             eccentric_curviness: 0.9,
+            passive_strain_at_zero_force: 0.0,
+            passive_strain_at_one_norm_force: 0.7,
+            passive_stiffness_at_low_force: None,
+            passive_stiffness_at_one_norm_force: None,
+            passive_curviness: None,
         }
     }
 }
 
 /// DeGrooteFregly2016Muscle's properties that its rigid-tendon force capacity depends on
-/// (its curves are closed forms with fixed coefficients): `active_force_width_scale` [1].
+/// (its curves are closed forms with fixed coefficients): `active_force_width_scale` [1], and
+/// for the passive fiber force option `passive_fiber_strain_at_one_norm_force` [0.6] and
+/// `ignore_passive_fiber_force` [false].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DeGrooteCurves {
     pub active_force_width_scale: f64,
+    pub passive_fiber_strain_at_one_norm_force: f64,
+    pub ignore_passive_fiber_force: bool,
 }
 
 /// Thelen2003Muscle's properties (OpenSim 4.6 defaults in brackets): the Gaussian active
 /// force–length width `KshapeActive` [0.45], the force–velocity shape `Af` [0.25], the maximum
 /// normalized lengthening force `Flen` [1.4], `fv_linear_extrap_threshold` [0.95],
-/// `maximum_pennation_angle` [acos 0.1 rad] and `minimum_activation` [0.01].
+/// `maximum_pennation_angle` [acos 0.1 rad] and `minimum_activation` [0.01]; the passive
+/// force–length curve's `FmaxMuscleStrain` [0.6] and `KshapePassive` [5] (used only with
+/// static optimization's passive fiber force option).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ThelenCurves {
     pub kshape_active: f64,
@@ -107,6 +128,8 @@ pub struct ThelenCurves {
     pub fv_linear_extrap_threshold: f64,
     pub maximum_pennation_angle: f64,
     pub minimum_activation: f64,
+    pub fmax_muscle_strain: f64,
+    pub kshape_passive: f64,
 }
 
 /// The mechanical description of a force element.

@@ -1038,6 +1038,8 @@ impl Loader {
                     fv_linear_extrap_threshold: num("fv_linear_extrap_threshold", 0.95)?,
                     maximum_pennation_angle: num("maximum_pennation_angle", 0.1f64.acos())?,
                     minimum_activation: num("minimum_activation", 0.01)?,
+                    fmax_muscle_strain: num("FmaxMuscleStrain", 0.6)?,
+                    kshape_passive: num("KshapePassive", 5.0)?,
                 })
             } else {
                 None
@@ -1050,6 +1052,11 @@ impl Loader {
             let degroote = if class == "DeGrooteFregly2016Muscle" {
                 Some(DeGrooteCurves {
                     active_force_width_scale: num("active_force_width_scale", 1.0)?,
+                    passive_fiber_strain_at_one_norm_force: num(
+                        "passive_fiber_strain_at_one_norm_force",
+                        0.6,
+                    )?,
+                    ignore_passive_fiber_force: boolean("ignore_passive_fiber_force", false)?,
                 })
             } else {
                 None
@@ -1878,8 +1885,15 @@ fn millard_curves<'a, 'i>(
             _ => Ok(dflt),
         }
     };
+    let curve_opt = |curve: &str, tag: &str| -> Result<Option<f64>, ModelError> {
+        match prop(curve).and_then(|c| xml::child(c, tag)) {
+            Some(n) if !xml::text(n).is_empty() => xml::f64_value(n).map(Some),
+            _ => Ok(None),
+        }
+    };
     let fal = "ActiveForceLengthCurve";
     let fv = "ForceVelocityCurve";
+    let fpe = "FiberForceLengthCurve";
     Ok(MillardCurves {
         fiber_damping: num("fiber_damping", d.fiber_damping)?,
         ignore_tendon_compliance: boolean("ignore_tendon_compliance", d.ignore_tendon_compliance)?,
@@ -1938,6 +1952,19 @@ fn millard_curves<'a, 'i>(
         )?,
         concentric_curviness: curve_num(fv, "concentric_curviness", d.concentric_curviness)?,
         eccentric_curviness: curve_num(fv, "eccentric_curviness", d.eccentric_curviness)?,
+        passive_strain_at_zero_force: curve_num(
+            fpe,
+            "strain_at_zero_force",
+            d.passive_strain_at_zero_force,
+        )?,
+        passive_strain_at_one_norm_force: curve_num(
+            fpe,
+            "strain_at_one_norm_force",
+            d.passive_strain_at_one_norm_force,
+        )?,
+        passive_stiffness_at_low_force: curve_opt(fpe, "stiffness_at_low_force")?,
+        passive_stiffness_at_one_norm_force: curve_opt(fpe, "stiffness_at_one_norm_force")?,
+        passive_curviness: curve_opt(fpe, "curviness")?,
     })
 }
 

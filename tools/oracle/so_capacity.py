@@ -144,10 +144,12 @@ def fmt(v):
     return repr(float(v))
 
 
-def write_sliders():
+def write_sliders(variants=None, filename="sliders.osim", model_name="so_capacity_sliders",
+                  script="tools/oracle/so_capacity.py"):
+    variants = VARIANTS if variants is None else variants
     os.makedirs(MODELS, exist_ok=True)
     bodies, joints, forces = [], [], []
-    for name, cls, props, curves in VARIANTS:
+    for name, cls, props, curves in variants:
         b = f"block_{name}"
         bodies.append(f"""\t\t\t\t<Body name="{b}">
 \t\t\t\t\t<mass>1</mass>
@@ -199,10 +201,10 @@ def write_sliders():
 {body}\t\t\t\t</{cls}>""")
     nl = "\n"
     text = f"""<?xml version="1.0" encoding="UTF-8" ?>
-<!-- Written by tools/oracle/so_capacity.py: one slider per muscle; each muscle runs from the ground
+<!-- Written by {script}: one slider per muscle; each muscle runs from the ground
      origin to its block's origin along the slider, so its path length is its coordinate. -->
 <OpenSimDocument Version="40000">
-\t<Model name="so_capacity_sliders">
+\t<Model name="{model_name}">
 \t\t<gravity>0 -9.80665 0</gravity>
 \t\t<Ground name="ground" />
 \t\t<BodySet name="bodyset">
@@ -223,7 +225,7 @@ def write_sliders():
 \t</Model>
 </OpenSimDocument>
 """
-    path = os.path.join(MODELS, "sliders.osim")
+    path = os.path.join(MODELS, filename)
     with open(path, "w") as f:
         f.write(text)
     return path

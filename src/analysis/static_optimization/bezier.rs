@@ -252,6 +252,54 @@ impl SmoothSegmentedFunction {
         Self::new(segments, x0, x3, ylow, ylow, 0.0, 0.0)
     }
 
+    /// `createFiberForceLengthCurve(eZero, eIso, kLow, kIso, curviness)`: the passive fiber
+    /// force–length multiplier of normalized fiber length (FiberForceLengthCurve), 0 up to
+    /// 1 + eZero, 1 at 1 + eIso with slope kIso, linear beyond.
+    pub fn fiber_force_length(
+        e_zero: f64,
+        e_iso: f64,
+        k_low: f64,
+        k_iso: f64,
+        curviness: f64,
+    ) -> Result<Self, CurveError> {
+        if !(e_iso > e_zero) {
+            return Err(CurveError(format!(
+                "FiberForceLengthCurve: strain_at_one_norm_force ({e_iso}) must be greater than strain_at_zero_force ({e_zero})"
+            )));
+        }
+        let k_lin = 1.0 / (e_iso - e_zero);
+        if !(k_iso > k_lin) {
+            return Err(CurveError(format!(
+                "FiberForceLengthCurve: stiffness_at_one_norm_force must be greater than 1 / (strain_at_one_norm_force - strain_at_zero_force) = {k_lin} (it is {k_iso})"
+            )));
+        }
+        if !(k_low > 0.0 && k_low < k_lin) {
+            return Err(CurveError(format!(
+                "FiberForceLengthCurve: stiffness_at_low_force must be greater than 0 and less than 1 / (strain_at_one_norm_force - strain_at_zero_force) = {k_lin} (it is {k_low})"
+            )));
+        }
+        if !(0.0..=1.0).contains(&curviness) {
+            return Err(CurveError(format!(
+                "FiberForceLengthCurve: curviness must be between 0 and 1 (it is {curviness})"
+            )));
+        }
+        let c = scale_curviness(curviness);
+        let x_zero = 1.0 + e_zero;
+        let y_zero = 0.0;
+        let x_iso = 1.0 + e_iso;
+        let y_iso = 1.0;
+        let delta_x = (0.1 * (1.0 / k_iso)).min(0.1 * (x_iso - x_zero));
+        let x_low = x_zero + delta_x;
+        let x_foot = x_zero + 0.5 * (x_low - x_zero);
+        let y_foot = 0.0;
+        let y_low = y_foot + k_low * (x_low - x_foot);
+        let segments = vec![
+            corner(x_zero, y_zero, 0.0, x_low, y_low, k_low, c)?,
+            corner(x_low, y_low, k_low, x_iso, y_iso, k_iso, c)?,
+        ];
+        Self::new(segments, x_zero, x_iso, y_zero, y_iso, 0.0, k_iso)
+    }
+
     /// `createFiberForceVelocityCurve`: the force–velocity multiplier of normalized fiber
     /// velocity (−1 at the maximum shortening velocity, 1 at the maximum lengthening one).
     #[allow(clippy::too_many_arguments)]

@@ -13,13 +13,18 @@
 //!   `activeFiberForce`, not its projection on the tendon, so no cos α (unlike Thelen's and
 //!   Millard's); reproduced as OpenSim computes it.
 //!
-//! The passive and damping forces play no part.
+//! The passive and damping forces play no part in the capacity. With the passive fiber force
+//! option the elastic passive force is a known force ([`DeGrooteMuscle::passive_force`]):
+//! F_iso·f_PE(l̃)·cos α along the tendon (OpenSim's `getPassiveFiberElasticForceAlongTendon`),
+//! f_PE(l̃) = (exp(kPE·(l̃ − 1)/e0) − offset) / (exp(kPE) − offset), kPE = 4,
+//! offset = exp(kPE·(0.2 − 1)/e0): 0 at l̃ = 0.2 and slightly negative below, as OpenSim
+//! evaluates it; 0 with `ignore_passive_fiber_force`.
 
 // The property checks are written `!(valid)` so that a NaN fails them, as in OpenSim.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 use crate::analysis::static_optimization::bezier::CurveError;
-use crate::analysis::static_optimization::MaxActiveForce;
+use crate::analysis::static_optimization::{MaxActiveForce, PassiveFiberForce};
 use crate::model::force::{DeGrooteCurves, MuscleParameters};
 
 /// The active force–length curve's coefficients (b1, b2, b3, b4) of its three terms.
@@ -43,6 +48,9 @@ const D1: f64 = -0.321_134_612_798_980_8;
 const D2: f64 = -8.149;
 const D3: f64 = -0.374;
 const D4: f64 = 0.882_532_773_324_991_2;
+/// The passive curve's exponent and the muscle's minimum normalized fiber length.
+const K_PE: f64 = 4.0;
+const MIN_NORM_FIBER_LENGTH: f64 = 0.2;
 /// `SimTK::SignificantReal`.
 const SIGNIFICANT_REAL: f64 = 1.887_379_141_862_766e-14;
 
@@ -55,6 +63,8 @@ pub struct DeGrooteMuscle {
     max_contraction_velocity: f64,
     fiber_width: f64,
     width_scale: f64,
+    passive_strain: f64,
+    ignore_passive: bool,
 }
 
 impl DeGrooteMuscle {
@@ -76,6 +86,12 @@ impl DeGrooteMuscle {
                 p.optimal_fiber_length
             )));
         }
+        if !(c.passive_fiber_strain_at_one_norm_force > 0.0) {
+            return Err(CurveError(format!(
+                "passive_fiber_strain_at_one_norm_force must be greater than zero (it is {})",
+                c.passive_fiber_strain_at_one_norm_force
+            )));
+        }
         if !(c.active_force_width_scale >= 1.0) {
             return Err(CurveError(format!(
                 "active_force_width_scale must be >= 1 (it is {})",
@@ -95,7 +111,37 @@ impl DeGrooteMuscle {
             max_contraction_velocity: p.max_contraction_velocity,
             fiber_width: p.optimal_fiber_length * alpha.sin(),
             width_scale: c.active_force_width_scale,
+            passive_strain: c.passive_fiber_strain_at_one_norm_force,
+            ignore_passive: c.ignore_passive_fiber_force,
         })
+    }
+
+    /// The passive force–length multiplier at normalized fiber length `l`
+    /// (`calcPassiveForceMultiplier`).
+    pub fn passive_force_length(&self, l: f64) -> f64 {
+        if self.ignore_passive {
+            return 0.0;
+        }
+        let e0 = self.passive_strain;
+        let offset = (K_PE * (MIN_NORM_FIBER_LENGTH - 1.0) / e0).exp();
+        let denom = K_PE.exp() - offset;
+        ((K_PE * (l - 1.0) / e0).exp() - offset) / denom
+    }
+
+    /// The elastic passive fiber force along the tendon with a rigid tendon at path length
+    /// `mtu_length` (m).
+    pub fn passive_force(&self, mtu_length: f64) -> PassiveFiberForce {
+        let along = mtu_length - self.tendon_slack_length * 1.0;
+        let width = self.fiber_width;
+        let fiber_length = (along * along + width * width).sqrt();
+        let cos_phi = along / fiber_length;
+        let fpe = self.passive_force_length(fiber_length / self.optimal_fiber_length);
+        PassiveFiberForce {
+            fiber_length,
+            cos_pennation_angle: cos_phi,
+            multiplier: fpe,
+            force_along_tendon: self.max_isometric_force * fpe * cos_phi,
+        }
     }
 
     /// The active force–length multiplier at normalized fiber length `l`.

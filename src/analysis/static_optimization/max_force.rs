@@ -14,7 +14,9 @@
 //!   F = threshold·a·f_AL·Flen);
 //! * Fmax = F_iso·f_AL·f_V·cos α.
 //!
-//! The passive fiber force, tendon compliance and the muscle's states play no part.
+//! Tendon compliance and the muscle's states play no part; the passive fiber force is not part
+//! of the capacity (with the passive fiber force option it is a known force,
+//! [`thelen_passive_force`]).
 
 use crate::model::force::{MuscleParameters, ThelenCurves};
 
@@ -35,6 +37,73 @@ pub struct MaxActiveForce {
     pub force_velocity: Option<f64>,
     /// The force along the tendon at activation 1 (N).
     pub max_force: f64,
+}
+
+/// A muscle's elastic passive fiber force with a rigid tendon at a path length (the
+/// passive fiber force option of static optimization): the fiber length the capacity uses,
+/// the cosine of the pennation angle there, the passive force–length multiplier f_PE at the
+/// normalized fiber length, and F_iso·f_PE·cos α along the tendon (N).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PassiveFiberForce {
+    pub fiber_length: f64,
+    pub cos_pennation_angle: f64,
+    pub multiplier: f64,
+    pub force_along_tendon: f64,
+}
+
+/// Thelen2003Muscle's passive force–length multiplier (`calcfpe`): 0 up to the optimal
+/// length, (exp(kPE·(l̃ − 1)/e0) − 1) / (exp(kPE) − 1) beyond.
+pub fn thelen_passive_multiplier(t: &ThelenCurves, norm_length: f64) -> f64 {
+    let e0 = t.fmax_muscle_strain;
+    let kpe = t.kshape_passive;
+    if norm_length > 1.0 {
+        let t5 = (kpe * (norm_length - 1.0) / e0).exp();
+        let t7 = kpe.exp();
+        (t5 - 1.0) / (t7 - 1.0)
+    } else {
+        0.0
+    }
+}
+
+/// Checks Thelen2003Muscle's passive curve properties as OpenSim does when it finalizes the
+/// muscle.
+// `!(x > 0)` so that a NaN fails, as in OpenSim.
+#[allow(clippy::neg_cmp_op_on_partial_ord)]
+pub fn check_thelen_passive(t: &ThelenCurves) -> Result<(), String> {
+    if !(t.fmax_muscle_strain > 0.0) {
+        return Err(format!(
+            "FmaxMuscleStrain must be greater than zero (it is {})",
+            t.fmax_muscle_strain
+        ));
+    }
+    if !(t.kshape_passive > 0.0) {
+        return Err(format!(
+            "KshapePassive must be greater than zero (it is {})",
+            t.kshape_passive
+        ));
+    }
+    Ok(())
+}
+
+/// A Thelen2003Muscle's passive fiber force along the tendon with the tendon at its slack
+/// length: the fiber length of the fixed-width pennation model (its minimum length where the
+/// fiber would be shorter), F_iso·f_PE(l_f / l_opt)·cos α, as OpenSim's
+/// `getPassiveFiberForceAlongTendon` at that fiber length (Thelen has no fiber damping).
+pub fn thelen_passive_force(
+    p: &MuscleParameters,
+    t: &ThelenCurves,
+    mtu_length: f64,
+) -> PassiveFiberForce {
+    let pennation = Pennation::new(p, t);
+    let fiber_length = pennation.fiber_length(mtu_length, p.tendon_slack_length);
+    let cos_phi = pennation.angle(fiber_length).cos();
+    let multiplier = thelen_passive_multiplier(t, fiber_length / p.optimal_fiber_length);
+    PassiveFiberForce {
+        fiber_length,
+        cos_pennation_angle: cos_phi,
+        multiplier,
+        force_along_tendon: multiplier * p.max_isometric_force * cos_phi,
+    }
 }
 
 /// The force–velocity inversion did not converge (OpenSim throws "Solver for force-velocity
@@ -235,6 +304,8 @@ mod tests {
                 fv_linear_extrap_threshold: 0.95,
                 maximum_pennation_angle: 0.1f64.acos(),
                 minimum_activation: 0.01,
+                fmax_muscle_strain: 0.6,
+                kshape_passive: 5.0,
             },
         )
     }

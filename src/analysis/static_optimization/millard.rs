@@ -19,13 +19,17 @@
 //!   passes lceN to calcPennationAngle), not at l_f; this is reproduced, since the capacity is
 //!   meant to be OpenSim's. For l_opt well below 1 m α' is much smaller than α.
 //!
-//! The fiber damping force, the passive fiber force and tendon compliance play no part.
+//! The fiber damping force, the passive fiber force and tendon compliance play no part in the
+//! capacity. With the passive fiber force option the elastic passive force is a known force
+//! ([`MillardMuscle::passive_force`]): the FiberForceLengthCurve at the fiber length (clamped
+//! to the minimum fiber length, as OpenSim's rigid-tendon muscle clamps it), along the tendon
+//! with the pennation angle at that length (OpenSim's `getPassiveFiberElasticForceAlongTendon`).
 
 // The property checks are written `!(valid)` so that a NaN fails them, as in OpenSim.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 use crate::analysis::static_optimization::bezier::{CurveError, SmoothSegmentedFunction, SQRT_EPS};
-use crate::analysis::static_optimization::MaxActiveForce;
+use crate::analysis::static_optimization::{MaxActiveForce, PassiveFiberForce};
 use crate::model::force::{MillardCurves, MuscleParameters};
 
 /// `SimTK::SignificantReal`.
@@ -124,6 +128,8 @@ pub struct MillardMuscle {
     min_fiber_length: f64,
     active_force_length: SmoothSegmentedFunction,
     force_velocity: SmoothSegmentedFunction,
+    /// The FiberForceLengthCurve, built by [`MillardMuscle::with_passive_curve`] only.
+    fiber_force_length: Option<SmoothSegmentedFunction>,
 }
 
 impl MillardMuscle {
@@ -252,7 +258,59 @@ impl MillardMuscle {
             min_fiber_length,
             active_force_length,
             force_velocity,
+            fiber_force_length: None,
         })
+    }
+
+    /// Builds the muscle's FiberForceLengthCurve as OpenSim does (`ensureCurveUpToDate`): the
+    /// optional stiffnesses and curviness all given, or none (then 0.2, 2 / (e1 − e0), 0.75).
+    pub fn with_passive_curve(mut self, c: &MillardCurves) -> Result<Self, CurveError> {
+        let e0 = c.passive_strain_at_zero_force;
+        let e1 = c.passive_strain_at_one_norm_force;
+        let (k_low, k_iso, curviness) = match (
+            c.passive_stiffness_at_low_force,
+            c.passive_stiffness_at_one_norm_force,
+            c.passive_curviness,
+        ) {
+            (Some(low), Some(iso), Some(curviness)) => (low, iso, curviness),
+            (None, None, None) => (0.2, 2.0 / (e1 - e0), 0.75),
+            _ => {
+                return Err(CurveError(
+                    "FiberForceLengthCurve: the optional stiffness_at_low_force, stiffness_at_one_norm_force and curviness must either all be set or all be empty".into(),
+                ))
+            }
+        };
+        self.fiber_force_length = Some(SmoothSegmentedFunction::fiber_force_length(
+            e0, e1, k_low, k_iso, curviness,
+        )?);
+        Ok(self)
+    }
+
+    /// The passive fiber force–length multiplier at normalized fiber length `x` (None unless
+    /// [`MillardMuscle::with_passive_curve`] built the curve).
+    pub fn passive_force_length(&self, x: f64) -> Option<Result<f64, CurveError>> {
+        self.fiber_force_length.as_ref().map(|c| c.value(x))
+    }
+
+    /// The elastic passive fiber force along the tendon with a rigid tendon at path length
+    /// `mtu_length` (m); None unless the passive curve was built.
+    pub fn passive_force(&self, mtu_length: f64) -> Option<Result<PassiveFiberForce, CurveError>> {
+        let curve = self.fiber_force_length.as_ref()?;
+        let lce = self
+            .pennation
+            .fiber_length(mtu_length, self.tendon_slack_length)
+            .max(self.min_fiber_length);
+        let cos_phi = self.pennation.angle(lce).cos();
+        Some(
+            curve
+                .value(lce / self.optimal_fiber_length)
+                .map(|fpe| PassiveFiberForce {
+                    fiber_length: lce,
+                    cos_pennation_angle: cos_phi,
+                    multiplier: fpe,
+                    force_along_tendon: self.max_isometric_force * fpe * cos_phi,
+                }),
+        )
     }
 
     /// The muscle's minimum fiber length (m): no force at or below it.

@@ -14,6 +14,13 @@
 //! x_i·Fmax_i exactly: no passive fiber force, no tendon compliance, no muscle states. The
 //! program is solved to its optimum ([`qp`]); each frame says whether that was verified.
 //!
+//! Beyond OpenSim, [`StaticOptimizer::with_passive_fiber_force`] (off by default) adds each
+//! muscle's elastic passive fiber force: with a rigid tendon the fiber length is known from the
+//! path alone, so its passive force along the tendon F_PE,m = F_iso·f_PE(l̃)·cos α (each class's
+//! own curve: [`thelen_passive_force`], [`MillardMuscle::passive_force`],
+//! [`DeGrooteMuscle::passive_force`]) is a known force; it moves to the right-hand side,
+//! Σ_i R_i·Fmax_i·x_i = τ_required − Σ_m R_m·F_PE,m, and a muscle's force is x·Fmax + F_PE.
+//!
 //! With locked coordinates or CoordinateCouplerConstraints OpenSim's equations are the
 //! accelerations of the *unconstrained* coordinates (not locked, not a coupler's dependent):
 //! forward dynamics under the model's constraints with the actuators at x must give the target
@@ -43,7 +50,10 @@ use crate::model::{Force, Model};
 use crate::trial::AppliedLoad;
 
 pub use degroote::DeGrooteMuscle;
-pub use max_force::{thelen_max_active_force, MaxActiveForce};
+pub use max_force::{
+    thelen_max_active_force, thelen_passive_force, thelen_passive_multiplier, MaxActiveForce,
+    PassiveFiberForce,
+};
 pub use millard::MillardMuscle;
 pub use qp::{Bound, QpSolution};
 
@@ -67,22 +77,27 @@ pub enum CapacityModel {
 pub struct SoFrame {
     /// x: activations (muscles) and controls (other actuators), dimensionless.
     pub activation: Vec<f64>,
-    /// x·Fmax (N; N·m for torque and coordinate actuators).
+    /// x·Fmax (N; N·m for torque and coordinate actuators), plus the muscle's passive fiber
+    /// force along the tendon when the passive fiber force option is on.
     pub force: Vec<f64>,
+    /// The passive fiber force along the tendon included in `force` (N): 0 for every
+    /// actuator unless the option is on, and 0 for actuators that are not muscles.
+    pub passive_force: Vec<f64>,
     /// Fmax (N; N·m).
     pub max_force: Vec<f64>,
     /// Σ x² (Σ|x|^p with another activation exponent) over every actuator, and over the
     /// muscles only.
     pub objective: f64,
     pub objective_muscles: f64,
-    /// M·u̇ − G − C − F_ext − F_passive per coordinate (N·m or N).
+    /// M·u̇ − G − C − F_ext − F_passive per coordinate (N·m or N); F_passive the passive force
+    /// elements only (the muscles' passive fiber forces are in Σ R·F).
     pub tau_required: Vec<f64>,
     /// Σ R·F − τ_required per coordinate at the solution (N·m or N); with locks or couplers,
     /// per unconstrained coordinate along its null-space direction z_c, and 0 on the
     /// constrained coordinates (their rows are met by the constraint forces).
     pub eom_residual: Vec<f64>,
-    /// Σ R·F over the muscles alone, per coordinate (N·m or N): the rest of τ_required is
-    /// carried by the reserves and residuals.
+    /// Σ R·F over the muscles alone (their passive fiber forces included), per coordinate
+    /// (N·m or N): the rest of τ_required is carried by the reserves and residuals.
     pub muscle_generalized_force: Vec<f64>,
     /// Per muscle (the muscles of `actuators`, in order): path length (m), lengthening speed
     /// (m/s) and the force-capacity quantities.
@@ -119,6 +134,8 @@ pub struct MuscleCapacity {
     pub mtu_length: f64,
     pub mtu_lengthening_speed: f64,
     pub capacity: MaxActiveForce,
+    /// The passive fiber force, with the passive fiber force option only.
+    pub passive: Option<PassiveFiberForce>,
 }
 
 /// The static optimization of one model: its actuators and workspaces, reused frame after
@@ -131,6 +148,8 @@ pub struct StaticOptimizer<'m> {
     capacity: Vec<Option<CapacityModel>>,
     /// The objective's exponent p (Σ|x|^p; OpenSim's activation_exponent, 2 by default).
     exponent: f64,
+    /// Whether the muscles' passive fiber forces are known forces (off by default).
+    passive_fiber_force: bool,
     data: Data,
     scratch: PathScratch,
     columns: DMatrix<f64>,
@@ -247,6 +266,7 @@ impl<'m> StaticOptimizer<'m> {
             actuators,
             capacity,
             exponent: 2.0,
+            passive_fiber_force: false,
             passive,
             data: Data::new(model),
             scratch: PathScratch::new(),
@@ -275,6 +295,53 @@ impl<'m> StaticOptimizer<'m> {
     /// The objective's exponent.
     pub fn activation_exponent(&self) -> f64 {
         self.exponent
+    }
+
+    /// Includes each muscle's elastic passive fiber force with a rigid tendon as a known force
+    /// (beyond OpenSim; see the module's note). Builds and checks the passive curves as OpenSim
+    /// does when it finalizes the muscle; the error names the muscle and the property.
+    pub fn with_passive_fiber_force(mut self, on: bool) -> Result<Self, InputError> {
+        self.passive_fiber_force = on;
+        if !on {
+            return Ok(self);
+        }
+        let m = self.model;
+        for (j, &a) in self.actuators.iter().enumerate() {
+            let f = &m.forces[a];
+            let Force::Muscle { parameters, .. } = &f.force else {
+                continue;
+            };
+            let checked = match self.capacity[j].take().expect("built in new") {
+                CapacityModel::Thelen => {
+                    let t = parameters.thelen.as_ref().expect("checked in new");
+                    max_force::check_thelen_passive(t).map(|_| CapacityModel::Thelen)
+                }
+                CapacityModel::Millard(mm) => {
+                    let c = parameters.millard.as_ref().expect("checked in new");
+                    mm.with_passive_curve(c)
+                        .map(|mm| CapacityModel::Millard(Box::new(mm)))
+                        .map_err(|e| e.0)
+                }
+                d @ CapacityModel::DeGroote(_) => Ok(d),
+            };
+            match checked {
+                Ok(c) => self.capacity[j] = Some(c),
+                Err(why) => {
+                    return Err(InputError::new(
+                        "invalid-muscle",
+                        format!("muscle {} ({}): {}", f.name, f.class, why),
+                    )
+                    .at(format!("/forceset/{}", f.name))
+                    .with_hint("the passive fiber force option needs the muscle's passive force-length curve, which OpenSim refuses too; correct the property in the .osim or leave the option off"));
+                }
+            }
+        }
+        Ok(self)
+    }
+
+    /// Whether the passive fiber forces are included.
+    pub fn passive_fiber_force(&self) -> bool {
+        self.passive_fiber_force
     }
 
     /// The optimized actuators (indices into the model's forces), in ForceSet order.
@@ -322,6 +389,7 @@ impl<'m> StaticOptimizer<'m> {
         // for its column, its length and its speed together.
         let na = self.actuators.len();
         let mut max_force = vec![0.0; na];
+        let mut passive_force = vec![0.0; na];
         let mut muscles = Vec::new();
         for (j, &a) in self.actuators.iter().enumerate() {
             let f = &m.forces[a];
@@ -378,10 +446,47 @@ impl<'m> StaticOptimizer<'m> {
                         )
                         .with_hint("check the kinematics at that time, and the muscle's tendon_slack_length and optimal_fiber_length"));
                     }
+                    let passive = if self.passive_fiber_force {
+                        let fp = match self.capacity[j].as_ref().expect("built in new") {
+                            CapacityModel::Thelen => {
+                                let curves = parameters.thelen.as_ref().expect("checked in new");
+                                thelen_passive_force(parameters, curves, g.length)
+                            }
+                            CapacityModel::Millard(mm) => mm
+                                .passive_force(g.length)
+                                .expect("built by with_passive_fiber_force")
+                                .map_err(|e| {
+                                    InputError::new(
+                                        "muscle-curve-failed",
+                                        format!(
+                                            "at t = {time} s the passive force-length curve of muscle {} cannot be evaluated (path length {} m): {} (OpenSim throws here too)",
+                                            f.name, g.length, e.0
+                                        ),
+                                    )
+                                    .with_hint("check the kinematics at that time")
+                                })?,
+                            CapacityModel::DeGroote(dm) => dm.passive_force(g.length),
+                        };
+                        if !fp.force_along_tendon.is_finite() {
+                            return Err(InputError::new(
+                                "muscle-passive-force-undefined",
+                                format!(
+                                    "at t = {time} s the passive fiber force of muscle {} is not finite (path length {} m, fiber length {} m, multiplier {})",
+                                    f.name, g.length, fp.fiber_length, fp.multiplier
+                                ),
+                            )
+                            .with_hint("check the kinematics at that time, and the muscle's tendon_slack_length, optimal_fiber_length and passive curve properties; or leave the passive fiber force option off"));
+                        }
+                        passive_force[j] = fp.force_along_tendon;
+                        Some(fp)
+                    } else {
+                        None
+                    };
                     muscles.push(MuscleCapacity {
                         mtu_length: g.length,
                         mtu_lengthening_speed: g.lengthening_speed,
                         capacity,
+                        passive,
                     });
                     capacity.max_force
                 }
@@ -389,6 +494,15 @@ impl<'m> StaticOptimizer<'m> {
                     .optimal_force()
                     .expect("actuators have an optimal force"),
             };
+        }
+        // The known passive fiber forces move to the right-hand side.
+        let mut rhs = tau.clone();
+        if self.passive_fiber_force {
+            for (j, &fp) in passive_force.iter().enumerate() {
+                if fp != 0.0 {
+                    rhs.axpy(-fp, &self.columns.column(j), 1.0);
+                }
+            }
         }
         let mut a = self.columns.clone();
         for (j, &fmax) in max_force.iter().enumerate() {
@@ -407,9 +521,9 @@ impl<'m> StaticOptimizer<'m> {
             }
         };
         let mut solution = match &self.reduction {
-            None => program(&a, tau.as_slice()),
+            None => program(&a, rhs.as_slice()),
             Some(r) => {
-                let (ar, br) = r.rows(m, q, &a, tau.as_slice());
+                let (ar, br) = r.rows(m, q, &a, rhs.as_slice());
                 let mut s = program(&ar, &br);
                 for k in &mut s.unmet_equations {
                     *k = r.free()[*k];
@@ -421,7 +535,7 @@ impl<'m> StaticOptimizer<'m> {
             let names: Vec<String> = solution
                 .unmet_equations
                 .iter()
-                .map(|&k| format!("{} ({:.3e})", m.coordinates[k].name, tau[k]))
+                .map(|&k| format!("{} ({:.3e})", m.coordinates[k].name, rhs[k]))
                 .collect();
             solution.note = Some(format!(
                 "no actuator acts on {}, whose required generalized forces (N·m or N) are not zero: the equations of motion cannot be met there",
@@ -429,16 +543,25 @@ impl<'m> StaticOptimizer<'m> {
             ));
         }
         let x = solution.x.clone();
-        let force: Vec<f64> = x.iter().zip(&max_force).map(|(x, f)| x * f).collect();
-        let mut eom = &a * DVector::from_column_slice(&x) - &tau;
+        let force: Vec<f64> = x
+            .iter()
+            .zip(&max_force)
+            .zip(&passive_force)
+            .map(|((x, f), p)| x * f + p)
+            .collect();
+        // Σ R·F − τ_required with the total forces (passive fiber forces included).
+        let mut eom = &self.columns * DVector::from_column_slice(&force) - &tau;
         if let Some(r) = &self.reduction {
             r.project(m, q, eom.as_mut_slice());
         }
         let mut muscle_generalized_force = vec![0.0; n];
         for (j, &i) in self.actuators.iter().enumerate() {
             if m.forces[i].force.is_muscle() {
-                for (g, r) in muscle_generalized_force.iter_mut().zip(a.column(j).iter()) {
-                    *g += r * x[j];
+                for (g, r) in muscle_generalized_force
+                    .iter_mut()
+                    .zip(self.columns.column(j).iter())
+                {
+                    *g += r * force[j];
                 }
             }
         }
@@ -455,6 +578,7 @@ impl<'m> StaticOptimizer<'m> {
         Ok(SoFrame {
             activation: x,
             force,
+            passive_force,
             max_force,
             objective,
             objective_muscles,
