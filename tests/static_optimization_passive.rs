@@ -193,15 +193,16 @@ fn passive_forces_move_to_the_right_hand_side() {
     // The plain capacities, to choose accelerations the muscles meet inside their bounds.
     let probe = plain.solve(&q, &u, &udot, &[], 0.0).unwrap();
     let passive_probe = with.solve(&q, &u, &udot, &[], 0.0).unwrap();
-    for k in 0..n {
-        // −(a·Fmax + F_PE) = 1 kg · u̇ with a = 0.4 + the passive force's share
-        udot[k] = -(0.4 * probe.max_force[k] + passive_probe.passive_force[k]);
+    for (k, v) in udot.iter_mut().enumerate() {
+        // −(a·Fmax + F_PE) = 1 kg · u̇ at a = 0.4
+        *v = -(0.4 * probe.max_force[k] + passive_probe.passive_force[k]);
     }
     let on = with.solve(&q, &u, &udot, &[], 0.0).unwrap();
-    let mut shifted = udot.clone();
-    for k in 0..n {
-        shifted[k] += on.passive_force[k];
-    }
+    let shifted: Vec<f64> = udot
+        .iter()
+        .zip(&on.passive_force)
+        .map(|(v, fp)| v + fp)
+        .collect();
     let off = plain.solve(&q, &u, &shifted, &[], 0.0).unwrap();
     let mut nonzero = 0;
     for k in 0..n {
@@ -228,7 +229,7 @@ fn passive_forces_move_to_the_right_hand_side() {
         assert!(off.muscles[k].passive.is_none());
         // τ_required is the same; the residual includes the passive force.
         assert_eq!(on.tau_required[k], udot[k]);
-        assert!(on.eom_residual[k].abs() <= 1e-9 * on.eom_residual_relative().max(1.0) * fmax[k]);
+        assert!(on.eom_residual[k].abs() <= 1e-9 * fmax[k]);
         assert!((on.muscle_generalized_force[k] + on.force[k]).abs() <= 1e-9 * fmax[k]);
     }
     assert!(

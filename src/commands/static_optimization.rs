@@ -169,8 +169,7 @@ pub fn solve_rows_with_options(
     let mut optimizer = StaticOptimizer::new(&inputs.model)?
         .with_activation_exponent(p)
         .map_err(|e| e.at("--activation-exponent"))?
-        .with_passive_fiber_force(passive)
-        .map_err(|e| e.at("--passive-fiber-force"))?;
+        .with_passive_fiber_force(passive)?;
     let mut poses = Data::new(&inputs.model);
     let (mut applied, mut norms) = (Vec::new(), Vec::new());
     let mut frames = Vec::with_capacity(rows.len());
