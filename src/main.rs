@@ -62,6 +62,9 @@ struct IaaFlags {
     /// Actuator forces by name (N; N·m for torque/coordinate actuators), e.g. CMC Actuation_force.sto; or `static-optimization` to compute them (OpenSim's Static Optimization at the analysed frames; a file of that name: ./static-optimization)
     #[arg(long)]
     forces: Option<PathBuf>,
+    /// With --forces static-optimization: include each muscle's elastic passive fiber force (rigid tendon) as a known force, beyond OpenSim (see `static-optimization --passive-fiber-force`)
+    #[arg(long)]
+    passive_fiber_force: bool,
     /// ExternalLoads .xml (its datafile beside it)
     #[arg(long)]
     external_loads: PathBuf,
@@ -105,6 +108,7 @@ impl IaaFlags {
             filter_hz: (!self.no_filter).then_some(self.filter_hz),
             estimate_forces: self.forces.as_deref()
                 == Some(std::path::Path::new("static-optimization")),
+            passive_fiber_force: self.passive_fiber_force,
             forces: self
                 .forces
                 .filter(|p| p.as_path() != std::path::Path::new("static-optimization")),

@@ -14,6 +14,9 @@
 //!   user runs it: the equations of motion hold to 1e-9 of their scale with the passive forces
 //!   included, `force` = activation·max_force + passive_force, the settings say the option was on,
 //!   and τ_required and the capacities are those of the run without it;
+//! * `analyze --forces static-optimization --passive-fiber-force` on the fixture: the estimated
+//!   forces include the passive forces, close the equations of motion, the reconstruction holds;
+//!   the flag without estimated forces is refused;
 //! * a muscle whose passive curve OpenSim refuses is a precise error with the option on only.
 //!
 //! Tolerances: multipliers 1e-12 absolute, forces 1e-10 relative to max(1 N, F_iso).
@@ -21,9 +24,14 @@
 use std::path::PathBuf;
 use std::process::Command;
 
+use gaitdecomp::analysis::groups::Side;
+use gaitdecomp::analysis::integration::Integration;
 use gaitdecomp::analysis::static_optimization::{
     thelen_passive_force, thelen_passive_multiplier, DeGrooteMuscle, MillardMuscle, StaticOptimizer,
 };
+use gaitdecomp::analysis::ContactModel;
+use gaitdecomp::commands::analyze::{run as analyze, AnalyzeArgs, Interval};
+use gaitdecomp::commands::iaa::IaaArgs;
 use gaitdecomp::commands::static_optimization::{run, StaticOptimizationArgs};
 use gaitdecomp::model::{Force, Model};
 use serde_json::Value;
@@ -368,6 +376,71 @@ fn a_refused_passive_curve_is_an_error_with_the_option_only() {
     let msg = format!("{e:?}");
     assert!(
         msg.contains("thelen_custom") && msg.contains("FmaxMuscleStrain"),
+        "{msg}"
+    );
+}
+
+fn fixture_analysis(estimate: bool, passive: bool) -> AnalyzeArgs {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let d = root.join("fixtures/trials/default_swing");
+    AnalyzeArgs {
+        iaa: IaaArgs {
+            model: root.join("fixtures/models/gaitdecomp_default_23dof.osim"),
+            actuators: Some(d.join("swing_reserve_actuators.xml")),
+            kinematics: d.join("swing_Kinematics_q.sto"),
+            speeds: Some(d.join("swing_Kinematics_u.sto")),
+            accelerations: Some(d.join("swing_Kinematics_dudt.sto")),
+            external_loads: d.join("swing_grf.xml"),
+            contact: ContactModel::Weld,
+            contact_bodies: vec!["calcn_l".into()],
+            estimate_forces: estimate,
+            passive_fiber_force: passive,
+            forces: (!estimate).then(|| d.join("swing_Actuation_force.sto")),
+            ..IaaArgs::default()
+        },
+        interval: Interval::Explicit {
+            from: Some(0.0),
+            to: Some(0.05),
+        },
+        side: Some(Side::Right),
+        stride: 1,
+        integration: Integration::Trapezoid,
+        groups: None,
+        event_threshold: 10.0,
+        event_hysteresis: 0.0,
+        velocities: false,
+        time_series: true,
+        threads: 2,
+        residual_threshold: 1.0,
+    }
+}
+
+/// `analyze --forces static-optimization --passive-fiber-force`: the estimated forces include
+/// the passive fiber forces, close the equations of motion, and the reconstruction holds; the
+/// flag without estimated forces is refused.
+#[test]
+fn analysis_with_estimated_forces_and_passive_fiber_forces() {
+    let with = analyze(&fixture_analysis(true, true)).unwrap().document;
+    let without = analyze(&fixture_analysis(true, false)).unwrap().document;
+    let (a, b) = (&with["forces"], &without["forces"]);
+    assert_eq!(a["estimated"], true);
+    assert_eq!(a["passive_fiber_force"], true);
+    assert_eq!(b["passive_fiber_force"], false);
+    assert!(a["method"]
+        .as_str()
+        .unwrap()
+        .contains("passive fiber forces"));
+    assert_eq!(a["optimal_frames"], a["frames"]);
+    assert!(f(&a["eom_residual_max_relative"]) < 1e-9);
+    assert_ne!(a["force"], b["force"]);
+    assert_eq!(with["reconstruction_check"]["valid"], true);
+
+    let Err(e) = analyze(&fixture_analysis(false, true)) else {
+        panic!("--passive-fiber-force without estimated forces was accepted")
+    };
+    let msg = format!("{e:?}");
+    assert!(
+        msg.contains("passive-fiber-force-without-static-optimization"),
         "{msg}"
     );
 }

@@ -21,7 +21,7 @@ use crate::commands::iaa::{
     problem_for_rows, problem_sharing_loads, read_inputs, run_problem_parallel,
     run_problems_parallel, IaaArgs, IaaProblem, IaaRun, TrialInputs,
 };
-use crate::commands::static_optimization::estimated_forces;
+use crate::commands::static_optimization::estimated_forces_with;
 use crate::dynamics::{self, Data};
 use crate::error::{Error, InputError};
 use crate::geometry::PathScratch;
@@ -762,6 +762,7 @@ pub fn analyze_keeping(
         decomposition by net joint moment (joint_moment_decomposition) is computed; per-muscle \
         induced positions, muscle groups and per-unit-force values need the actuator forces \
         (give them, or let static optimization estimate them: --forces static-optimization)";
+    crate::commands::iaa::passive_needs_estimate(&args.iaa)?;
     if forces.is_some() && args.iaa.estimate_forces {
         return Err(InputError::new(
             "conflicting-forces",
@@ -772,7 +773,7 @@ pub fn analyze_keeping(
     }
     // Forces from static optimization at the analysed rows, when asked for.
     let estimated = if args.iaa.estimate_forces {
-        let e = estimated_forces(inputs, &chosen.rows)?;
+        let e = estimated_forces_with(inputs, &chosen.rows, args.iaa.passive_fiber_force)?;
         warnings.extend(e.warnings.iter().cloned());
         Some(e)
     } else {

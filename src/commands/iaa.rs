@@ -38,6 +38,9 @@ pub struct IaaArgs {
     /// Compute the actuator forces by static optimization at the analysed rows instead of
     /// reading them (`--forces static-optimization`).
     pub estimate_forces: bool,
+    /// With `estimate_forces`: include the muscles' passive fiber forces in the static
+    /// optimization (`--passive-fiber-force`, beyond OpenSim).
+    pub passive_fiber_force: bool,
     pub external_loads: PathBuf,
     pub contact: ContactModel,
     /// Default: every body an external load is applied to.
@@ -62,6 +65,7 @@ impl Default for IaaArgs {
             filter_hz: Some(6.0),
             forces: None,
             estimate_forces: false,
+            passive_fiber_force: false,
             external_loads: PathBuf::new(),
             contact: ContactModel::Rolling,
             contact_bodies: vec![],
@@ -435,6 +439,7 @@ pub fn read_problem(args: &IaaArgs) -> Result<IaaProblem, Error> {
 /// [`read_problem`], and the `forces` block of the answer when the forces were estimated by
 /// static optimization (`estimate_forces`).
 pub fn read_problem_with_forces(args: &IaaArgs) -> Result<(IaaProblem, Option<Value>), Error> {
+    passive_needs_estimate(args)?;
     let inputs = read_inputs(args)?;
     let rows = select_rows(&inputs.kinematics, args.from, args.to, &args.times)?;
     let mut estimated = None;
@@ -448,7 +453,11 @@ pub fn read_problem_with_forces(args: &IaaArgs) -> Result<(IaaProblem, Option<Va
             .into()),
             (Some(p), false, false) => Some(Storage::read(p)?),
             (None, false, true) => {
-                let e = crate::commands::static_optimization::estimated_forces(&inputs, &rows)?;
+                let e = crate::commands::static_optimization::estimated_forces_with(
+                    &inputs,
+                    &rows,
+                    args.passive_fiber_force,
+                )?;
                 let storage = e.storage.clone();
                 estimated = Some(e);
                 Some(storage)
@@ -1095,4 +1104,19 @@ pub fn run(args: &IaaArgs, threads: usize) -> Result<(Value, Vec<String>), Error
         d.insert("forces".into(), e);
     }
     Ok((doc, problem.warnings.clone()))
+}
+
+/// `--passive-fiber-force` is an option of the static optimization that estimates the forces:
+/// refused without `--forces static-optimization`.
+pub fn passive_needs_estimate(args: &IaaArgs) -> Result<(), Error> {
+    if args.passive_fiber_force && !args.estimate_forces {
+        return Err(InputError::new(
+            "passive-fiber-force-without-static-optimization",
+            "--passive-fiber-force applies to the forces static optimization estimates, and they were not asked for",
+        )
+        .at("--passive-fiber-force")
+        .with_hint("add --forces static-optimization, or leave --passive-fiber-force out (given forces are used as they are)")
+        .into());
+    }
+    Ok(())
 }

@@ -200,7 +200,17 @@ pub struct EstimatedForces {
 /// the same rows (the same q, u, u̇: the forces close the equations of motion the analysis
 /// solves, so the decomposition still adds up).
 pub fn estimated_forces(inputs: &TrialInputs, rows: &[usize]) -> Result<EstimatedForces, Error> {
-    let (actuators, frames) = solve_rows(inputs, rows)?;
+    estimated_forces_with(inputs, rows, false)
+}
+
+/// [`estimated_forces`], with the muscles' passive fiber forces as known forces when
+/// `passive` is true (`--passive-fiber-force`): the forces are then a·Fmax + F_PE.
+pub fn estimated_forces_with(
+    inputs: &TrialInputs,
+    rows: &[usize],
+    passive: bool,
+) -> Result<EstimatedForces, Error> {
+    let (actuators, frames) = solve_rows_with_options(inputs, rows, 2.0, passive)?;
     let m = &inputs.model;
     let kin = &inputs.kinematics;
     // Forces that do not close the equations of motion would make every contribution wrong.
@@ -286,7 +296,12 @@ pub fn estimated_forces(inputs: &TrialInputs, rows: &[usize]) -> Result<Estimate
         .collect();
     let report = json!({
         "estimated": true,
-        "method": "static optimization as OpenSim 4.6's StaticOptimization: per frame, the sum of squared activations and controls over every actuator, minimised subject to the equations of motion at the analysed q, u, u̇ (muscles: rigid-tendon active force capacity, activations 0.01..1; no passive fiber force, no tendon compliance)",
+        "method": if passive {
+            "static optimization as OpenSim 4.6's StaticOptimization, with the muscles' passive fiber forces (beyond OpenSim, --passive-fiber-force): per frame, the sum of squared activations and controls over every actuator, minimised subject to the equations of motion at the analysed q, u, u̇ (muscles: rigid-tendon active force capacity, activations 0.01..1, plus the elastic passive fiber force along the tendon as a known force; no tendon compliance)"
+        } else {
+            "static optimization as OpenSim 4.6's StaticOptimization: per frame, the sum of squared activations and controls over every actuator, minimised subject to the equations of motion at the analysed q, u, u̇ (muscles: rigid-tendon active force capacity, activations 0.01..1; no passive fiber force, no tendon compliance)"
+        },
+        "passive_fiber_force": passive,
         "note": "the actuator forces were not measured or given: they were estimated by static optimization, and the per-muscle results depend on that estimate",
         "frames": frames.len(),
         "optimal_frames": optimal,
