@@ -99,6 +99,9 @@ struct IaaFlags {
     /// Actuator forces by name (N; N·m for torque/coordinate actuators), e.g. CMC Actuation_force.sto; or `static-optimization` to compute them (OpenSim's Static Optimization at the analysed frames; a file of that name: ./static-optimization)
     #[arg(long)]
     forces: Option<PathBuf>,
+    /// With --forces static-optimization: include each muscle's elastic passive fiber force (rigid tendon) as a known force, beyond OpenSim (see `static-optimization --passive-fiber-force`)
+    #[arg(long)]
+    passive_fiber_force: bool,
     /// ExternalLoads .xml (its datafile beside it)
     #[arg(long)]
     external_loads: PathBuf,
@@ -142,6 +145,7 @@ impl IaaFlags {
             filter_hz: (!self.no_filter).then_some(self.filter_hz),
             estimate_forces: self.forces.as_deref()
                 == Some(std::path::Path::new("static-optimization")),
+            passive_fiber_force: self.passive_fiber_force,
             forces: self
                 .forces
                 .filter(|p| p.as_path() != std::path::Path::new("static-optimization")),
@@ -362,6 +366,9 @@ enum Command {
         /// Objective exponent p: minimise the sum of |activation|^p (OpenSim's activation_exponent). 2, OpenSim's default, is the exact QP; other values in (1, 10] are solved with power cones and their KKT conditions verified per frame
         #[arg(long, default_value_t = 2.0)]
         activation_exponent: f64,
+        /// Beyond OpenSim: include each muscle's elastic passive fiber force (rigid tendon: known from the path) as a known force on the right-hand side; each muscle's force is then activation·Fmax + its passive force, reported separately per frame (passive_force)
+        #[arg(long)]
+        passive_fiber_force: bool,
     },
     /// Write the built-in model's swing fixture trial (OpenSim files + JSON) into a folder.
     MakeFixture {
@@ -641,6 +648,7 @@ fn main() -> ExitCode {
             angles,
             sto,
             activation_exponent,
+            passive_fiber_force,
         } => static_optimization::run(&StaticOptimizationArgs {
             model,
             actuators,
@@ -655,6 +663,7 @@ fn main() -> ExitCode {
             angles: angle_unit(angles),
             sto,
             activation_exponent: Some(activation_exponent),
+            passive_fiber_force,
         })
         .map(|(d, w)| (Document::Value(d), w)),
         Command::MakeFixture { out, force } => {
