@@ -21,7 +21,7 @@ use clarabel::solver::{
 };
 use nalgebra::{DMatrix, DVector};
 
-use super::qp::{solve_with, Bound, QpSolution, AT_BOUND};
+use super::qp::{bounds_at, solve_with, Bound, QpSolution};
 
 /// Newton steps of the finish per active set (it needs a few from the interior point), and
 /// corrections of the active set.
@@ -209,18 +209,7 @@ fn newton(
 fn solve_rows(a: &DMatrix<f64>, b: &[f64], lo: &[f64], hi: &[f64], p: f64) -> QpSolution {
     let n = a.ncols();
     let (x0, status, iterations) = interior_point(a, b, lo, hi, p);
-    let mut bound: Vec<Bound> = (0..n)
-        .map(|i| {
-            let near = |v: f64, bnd: f64| (v - bnd).abs() <= AT_BOUND * bnd.abs().max(1.0);
-            if lo[i].is_finite() && near(x0[i], lo[i]) {
-                Bound::Lower
-            } else if hi[i].is_finite() && near(x0[i], hi[i]) {
-                Bound::Upper
-            } else {
-                Bound::Free
-            }
-        })
-        .collect();
+    let mut bound = bounds_at(&x0, lo, hi);
     let scale = b.iter().map(|v| v.abs()).fold(1.0, f64::max);
     // The active set is corrected until Newton's point satisfies it: free variables that leave
     // their bounds are held at them, bound ones with a negative multiplier are released.

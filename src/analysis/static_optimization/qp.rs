@@ -21,6 +21,23 @@ use nalgebra::{DMatrix, DVector};
 /// A variable closer than this to a bound (relative to max(1, |bound|)) in the interior-point
 /// solution starts the finish at that bound.
 pub(crate) const AT_BOUND: f64 = 1e-7;
+
+/// Which bound each variable of `x` is at (within [`AT_BOUND`], relative to the bound's size
+/// or 1): the active set a point suggests.
+pub(crate) fn bounds_at(x: &[f64], lo: &[f64], hi: &[f64]) -> Vec<Bound> {
+    let near = |v: f64, bnd: f64| (v - bnd).abs() <= AT_BOUND * bnd.abs().max(1.0);
+    (0..x.len())
+        .map(|i| {
+            if lo[i].is_finite() && near(x[i], lo[i]) {
+                Bound::Lower
+            } else if hi[i].is_finite() && near(x[i], hi[i]) {
+                Bound::Upper
+            } else {
+                Bound::Free
+            }
+        })
+        .collect()
+}
 /// Steps of the exact finish before it gives up (it needs 1–3 from the interior point).
 const MAX_ACTIVE_SET_STEPS: usize = 50;
 
@@ -108,18 +125,7 @@ pub(crate) fn solve_with(
 fn solve_rows(a: &DMatrix<f64>, b: &[f64], lo: &[f64], hi: &[f64]) -> QpSolution {
     let n = a.ncols();
     let (x0, status, iterations) = interior_point(a, b, lo, hi);
-    let mut bound: Vec<Bound> = (0..n)
-        .map(|i| {
-            let near = |v: f64, bnd: f64| (v - bnd).abs() <= AT_BOUND * bnd.abs().max(1.0);
-            if lo[i].is_finite() && near(x0[i], lo[i]) {
-                Bound::Lower
-            } else if hi[i].is_finite() && near(x0[i], hi[i]) {
-                Bound::Upper
-            } else {
-                Bound::Free
-            }
-        })
-        .collect();
+    let mut bound = bounds_at(&x0, lo, hi);
     let mut note = None;
     let mut finish = None;
     let mut steps = 0;
@@ -234,18 +240,7 @@ fn primal_active_set(
 ) -> Option<(Vec<f64>, Vec<f64>, Vec<Bound>, usize)> {
     let n = a.ncols();
     let mut x: Vec<f64> = (0..n).map(|i| x0[i].clamp(lo[i], hi[i])).collect();
-    let mut bound: Vec<Bound> = (0..n)
-        .map(|i| {
-            let near = |v: f64, bnd: f64| (v - bnd).abs() <= AT_BOUND * bnd.abs().max(1.0);
-            if lo[i].is_finite() && near(x[i], lo[i]) {
-                Bound::Lower
-            } else if hi[i].is_finite() && near(x[i], hi[i]) {
-                Bound::Upper
-            } else {
-                Bound::Free
-            }
-        })
-        .collect();
+    let mut bound = bounds_at(&x, lo, hi);
     for step in 1..=(4 * n + 50) {
         let (target, v) = solve_on_active_set(a, b, lo, hi, &bound)?;
         // The first bound the segment x → target crosses, if any.
