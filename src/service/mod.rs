@@ -4,7 +4,8 @@
 //! auth, metrics, access log; start/stop), [`routes`] (handlers), [`request`] and
 //! [`multipart`] (requests parsed into the library's domain types), [`error`] (the one error
 //! enum and its RFC 9457 problem mapping), [`pool`] (bounded worker pool, deadline, panic
-//! isolation), [`metrics`] (Prometheus text), [`models`] (the model registry and `inspect`).
+//! isolation), [`metrics`] (Prometheus text), [`models`] (the model registry and `inspect`), [`model_cache`] (inline models parsed once, by
+//! their exact text).
 
 // One problem per request, built once: its size does not matter, and keeping the location and
 // library error inline keeps the mapping in one readable place.
@@ -15,6 +16,7 @@ pub mod app;
 pub mod config;
 pub mod error;
 pub mod metrics;
+pub mod model_cache;
 pub mod models;
 pub mod multipart;
 pub mod pool;

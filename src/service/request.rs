@@ -442,7 +442,9 @@ pub fn parse_inline_at(
     osim_at: &str,
     act_at: &str,
 ) -> Result<Model, ApiError> {
-    let mut m = crate::model::parse_osim(osim).map_err(|e| lib(Error::model(osim_at, e), ""))?;
+    let mut m = (*crate::service::model_cache::parsed(osim)
+        .map_err(|e| lib(Error::model(osim_at, e), ""))?)
+    .clone();
     if let Some(a) = actuators {
         crate::commands::add_actuators(&mut m, a, "inline", act_at).map_err(|e| lib(e, ""))?;
     }
