@@ -59,6 +59,27 @@ fn grouped(
     Some(Printed::one(v, format!("{base}/{}", seg(key)), 2).unit(DEG))
 }
 
+/// The rows that close a totals panel: observed change, sum of all terms and residual (black,
+/// under a rule; the residual printed to its first significant digits).
+fn check_rows(map: &std::collections::BTreeMap<String, Num>, base: &str) -> Vec<BarRow> {
+    let mut rows = Vec::new();
+    for (key, label) in [
+        ("observed_change", "observed change"),
+        ("sum_all_terms", "sum of all terms"),
+        ("residual", "residual"),
+    ] {
+        if let Some(mut p) = grouped(map, base, key) {
+            if key == "residual" {
+                p.precision = svg::decimals_for(p.value, 2);
+            }
+            let mut r = row(label, vec![bar(colour::BLACK, p)]);
+            r.rule_above = rows.is_empty();
+            rows.push(r);
+        }
+    }
+    rows
+}
+
 fn row(label: &str, bars: Vec<Bar>) -> BarRow {
     BarRow {
         label: label.into(),
@@ -291,23 +312,7 @@ pub fn fig2(v: &ResultView, f: &Focus) -> Figure {
             totals.push(r);
         }
     }
-    for (i, (key, label)) in [
-        ("observed_change", "observed change"),
-        ("sum_all_terms", "sum of all terms"),
-        ("residual", "residual"),
-    ]
-    .into_iter()
-    .enumerate()
-    {
-        if let Some(mut p) = grouped(map, &base, key) {
-            if key == "residual" {
-                p.precision = svg::decimals_for(p.value, 2);
-            }
-            let mut r = row(label, vec![bar(colour::BLACK, p)]);
-            r.rule_above = i == 0;
-            totals.push(r);
-        }
-    }
+    totals.extend(check_rows(map, &base));
     let mut groups: Vec<(String, Vec<Bar>, f64)> = paired_groups(map)
         .into_iter()
         .map(|sfx| {
@@ -495,23 +500,7 @@ pub fn fig4(v: &ResultView, f: &Focus) -> Figure {
             totals.push(row(label, vec![bar(c, p)]));
         }
     }
-    for (i, (key, label)) in [
-        ("observed_change", "observed change"),
-        ("sum_all_terms", "sum of all terms"),
-        ("residual", "residual"),
-    ]
-    .into_iter()
-    .enumerate()
-    {
-        if let Some(mut p) = grouped(map, &base, key) {
-            if key == "residual" {
-                p.precision = svg::decimals_for(p.value, 2);
-            }
-            let mut r = row(label, vec![bar(colour::BLACK, p)]);
-            r.rule_above = i == 0;
-            totals.push(r);
-        }
-    }
+    totals.extend(check_rows(map, &base));
     let mut each: Vec<(&String, f64)> = map
         .iter()
         .filter(|(k, _)| k.ends_with("_moment"))
