@@ -11,7 +11,6 @@ use std::path::{Path, PathBuf};
 use common::pendulum::Scratch;
 use gaitdecomp::analysis::events::EndEvent;
 use gaitdecomp::analysis::groups::Side;
-use gaitdecomp::analysis::integration::Integration;
 use gaitdecomp::analysis::ContactModel;
 use gaitdecomp::commands::analyze::{run, AnalyzeArgs, Interval};
 use gaitdecomp::commands::iaa::IaaArgs;
@@ -22,15 +21,8 @@ fn analyze_args(iaa: IaaArgs, interval: Interval, side: Side) -> AnalyzeArgs {
         iaa,
         interval,
         side: Some(side),
-        stride: 1,
-        integration: Integration::Trapezoid,
-        groups: None,
-        event_threshold: 10.0,
-        event_hysteresis: 0.0,
-        velocities: false,
-        time_series: true,
         threads: 2,
-        residual_threshold: 1.0,
+        ..AnalyzeArgs::default()
     }
 }
 

@@ -25,7 +25,6 @@ use std::path::PathBuf;
 use std::process::Command;
 
 use gaitdecomp::analysis::groups::Side;
-use gaitdecomp::analysis::integration::Integration;
 use gaitdecomp::analysis::static_optimization::{
     thelen_passive_force, thelen_passive_multiplier, DeGrooteMuscle, MillardMuscle, StaticOptimizer,
 };
@@ -403,15 +402,8 @@ fn fixture_analysis(estimate: bool, passive: bool) -> AnalyzeArgs {
             to: Some(0.05),
         },
         side: Some(Side::Right),
-        stride: 1,
-        integration: Integration::Trapezoid,
-        groups: None,
-        event_threshold: 10.0,
-        event_hysteresis: 0.0,
-        velocities: false,
-        time_series: true,
         threads: 2,
-        residual_threshold: 1.0,
+        ..AnalyzeArgs::default()
     }
 }
 

@@ -68,6 +68,30 @@ pub struct AnalyzeArgs {
     pub residual_threshold: f64,
 }
 
+impl Default for AnalyzeArgs {
+    /// The CLI's defaults (`gaitdecomp analyze --help`): the whole trial, trapezoidal
+    /// integration, events at 10 N, the time series, one thread, the residual flagged above 1°.
+    fn default() -> Self {
+        AnalyzeArgs {
+            iaa: IaaArgs::default(),
+            interval: Interval::Explicit {
+                from: None,
+                to: None,
+            },
+            side: None,
+            stride: 1,
+            integration: Integration::Trapezoid,
+            groups: None,
+            event_threshold: 10.0,
+            event_hysteresis: 0.0,
+            velocities: false,
+            time_series: true,
+            threads: 1,
+            residual_threshold: 1.0,
+        }
+    }
+}
+
 /// The events and processing used.
 struct Chosen {
     rows: Vec<usize>,
