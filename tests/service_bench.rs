@@ -343,3 +343,230 @@ fn resample(map: &mut serde_json::Value, time: &[f64], grid: &[f64]) {
         *series = json!(grid.iter().map(|&t| at(t)).collect::<Vec<f64>>());
     }
 }
+
+/// A multipart/form-data body of `parts` (name, file name, contents), with a fixed boundary:
+/// built once, sent as the same bytes every time.
+fn multipart_body(parts: &[(&str, Option<&str>, Vec<u8>)]) -> (Vec<u8>, String) {
+    let boundary = "gaitdecomp-bench-boundary-7d1f0c";
+    let mut body = Vec::new();
+    for (name, file, contents) in parts {
+        body.extend_from_slice(format!("--{boundary}\r\n").as_bytes());
+        match file {
+            Some(f) => body.extend_from_slice(
+                format!("Content-Disposition: form-data; name=\"{name}\"; filename=\"{f}\"\r\nContent-Type: application/octet-stream\r\n\r\n").as_bytes(),
+            ),
+            None => body.extend_from_slice(
+                format!("Content-Disposition: form-data; name=\"{name}\"\r\nContent-Type: application/json\r\n\r\n").as_bytes(),
+            ),
+        }
+        body.extend_from_slice(contents);
+        body.extend_from_slice(b"\r\n");
+    }
+    body.extend_from_slice(format!("--{boundary}--\r\n").as_bytes());
+    (body, format!("multipart/form-data; boundary={boundary}"))
+}
+
+/// p50/p99 of `n` sequential requests and the rate of `2n` from `CLIENTS` clients, of one body.
+fn bench_raw(name: &str, url: &str, body: &[u8], content_type: &str, n: usize) -> (f64, f64) {
+    let send = |cl: &reqwest::blocking::Client| {
+        let r = cl
+            .post(url)
+            .header("content-type", content_type)
+            .body(body.to_vec())
+            .send()
+            .unwrap();
+        assert_eq!(r.status().as_u16(), 200);
+        r.bytes().unwrap().len()
+    };
+    let cl = client();
+    let size = send(&cl);
+    let mut lat: Vec<f64> = (0..n)
+        .map(|_| {
+            let t = Instant::now();
+            send(&cl);
+            t.elapsed().as_secs_f64() * 1e3
+        })
+        .collect();
+    lat.sort_by(f64::total_cmp);
+    let n_throughput = 2 * n;
+    let t = Instant::now();
+    std::thread::scope(|s| {
+        for _ in 0..CLIENTS {
+            s.spawn(|| {
+                let cl = client();
+                for _ in 0..n_throughput / CLIENTS {
+                    send(&cl);
+                }
+            });
+        }
+    });
+    let rate = (n_throughput / CLIENTS * CLIENTS) as f64 / t.elapsed().as_secs_f64();
+    let p50 = percentile(&lat, 0.5);
+    println!(
+        "{name}: request {} kB, answer {} kB; sequential latency p50 {p50:.2} ms, p99 {:.2} ms ({n} requests); throughput {rate:.0} analyses/s ({CLIENTS} clients, {n_throughput} requests)",
+        body.len() / 1024,
+        size / 1024,
+        percentile(&lat, 0.99)
+    );
+    (p50, rate)
+}
+
+/// The lab's request of issue #12: gait2354_walk1's own files (the model inline, the CMC
+/// actuators, q/u/u̇, the actuator forces, the ExternalLoads .xml and its .mot) as multipart to
+/// `POST /v1/induced-positions`, the left swing from toe-off to peak knee flexion (found from
+/// the data); with and without the time series, alternated (their ratio, paired). Prints
+/// `BENCH {json}` lines that `tools/bench/http_vs_opensim.py` reads; with
+/// `GAITDECOMP_BENCH_ANSWER=<file>` the answer (values at t1) is written there first.
+#[test]
+#[ignore]
+fn multipart_left_swing() {
+    let Some(shared) = common::shared_dir() else {
+        return;
+    };
+    let n: usize = std::env::var("GAITDECOMP_BENCH_N")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(200);
+    let t = shared.join("opensim/trials/gait2354_walk1");
+    let read = |p: std::path::PathBuf| std::fs::read(p).unwrap();
+    let parts = |options: serde_json::Value| {
+        vec![
+            ("options", None, options.to_string().into_bytes()),
+            (
+                "model",
+                Some("gait2354_subject01.osim"),
+                read(shared.join("opensim/models/gait2354_subject01.osim")),
+            ),
+            (
+                "actuators",
+                Some("gait2354_CMC_Actuators.xml"),
+                read(t.join("gait2354_CMC_Actuators.xml")),
+            ),
+            (
+                "kinematics",
+                Some("subject01_walk1_Kinematics_q.sto"),
+                read(t.join("subject01_walk1_Kinematics_q.sto")),
+            ),
+            (
+                "speeds",
+                Some("subject01_walk1_Kinematics_u.sto"),
+                read(t.join("subject01_walk1_Kinematics_u.sto")),
+            ),
+            (
+                "accelerations",
+                Some("subject01_walk1_Kinematics_dudt.sto"),
+                read(t.join("subject01_walk1_Kinematics_dudt.sto")),
+            ),
+            (
+                "forces",
+                Some("subject01_walk1_Actuation_force.sto"),
+                read(t.join("subject01_walk1_Actuation_force.sto")),
+            ),
+            (
+                "external_loads",
+                Some("subject01_walk1_grf.xml"),
+                read(t.join("subject01_walk1_grf.xml")),
+            ),
+            (
+                "grf",
+                Some("subject01_walk1_grf.mot"),
+                read(t.join("subject01_walk1_grf.mot")),
+            ),
+        ]
+    };
+    let options = json!({"side": "l", "interval": {"start_event": "toe-off", "end_event": "peak-knee-flexion"}});
+    let (body, ct) = multipart_body(&parts(options.clone()));
+    let mut with_series = options;
+    with_series["time_series"] = json!(true);
+    let (body_series, _) = multipart_body(&parts(with_series));
+    if let Ok(dir) = std::env::var("GAITDECOMP_BENCH_BODIES") {
+        // For tools/bench/profile_request.sh (its content type is the fixed boundary's).
+        let path = std::path::Path::new(&dir).join("gait2354-left-swing-files.multipart");
+        std::fs::write(&path, &body).unwrap();
+        println!("wrote {}", path.display());
+        return;
+    }
+    let server = bench_server(None);
+    let url = format!("{}/v1/induced-positions", server.url());
+    let cl = client();
+    let r = cl
+        .post(&url)
+        .header("content-type", &ct)
+        .body(body.clone())
+        .send()
+        .unwrap();
+    assert_eq!(r.status().as_u16(), 200);
+    let answer = r.bytes().unwrap();
+    if let Ok(path) = std::env::var("GAITDECOMP_BENCH_ANSWER") {
+        std::fs::write(path, &answer).unwrap();
+    }
+    let doc: serde_json::Value = serde_json::from_slice(&answer).unwrap();
+    let method = find_method(&doc).expect("the answer names its frames");
+    println!(
+        "BENCH {}",
+        json!({"t0_s": method["t0_s"], "t1_s": method["t1_s"], "n_frames": method["n_frames"],
+               "request_bytes": body.len()})
+    );
+    let (p50, rate) = bench_raw(
+        "gait2354 left swing, the lab's files as multipart, inline model, values at t1",
+        &url,
+        &body,
+        &ct,
+        n,
+    );
+    // With and without the time series, alternated so that both see the same load.
+    let send = |b: &[u8]| {
+        let t = Instant::now();
+        let r = cl
+            .post(&url)
+            .header("content-type", &ct)
+            .body(b.to_vec())
+            .send()
+            .unwrap();
+        assert_eq!(r.status().as_u16(), 200);
+        r.bytes().unwrap();
+        t.elapsed().as_secs_f64() * 1e3
+    };
+    let (mut without, mut with, mut ratio) = (Vec::new(), Vec::new(), Vec::new());
+    for i in 0..n / 2 {
+        let (a, b) = if i % 2 == 0 {
+            let a = send(&body);
+            (a, send(&body_series))
+        } else {
+            let b = send(&body_series);
+            (send(&body), b)
+        };
+        without.push(a);
+        with.push(b);
+        ratio.push(b / a);
+    }
+    for v in [&mut without, &mut with, &mut ratio] {
+        v.sort_by(f64::total_cmp);
+    }
+    println!(
+        "the same with time_series: p50 {:.2} ms against {:.2} ms without; with/without: median of {} pairs {:.2}× (interquartile {:.2}–{:.2}×)",
+        percentile(&with, 0.5),
+        percentile(&without, 0.5),
+        n / 2,
+        percentile(&ratio, 0.5),
+        percentile(&ratio, 0.25),
+        percentile(&ratio, 0.75)
+    );
+    println!(
+        "BENCH {}",
+        json!({"p50_ms": p50, "analyses_per_s": rate, "clients": CLIENTS,
+               "time_series_p50_ms": percentile(&with, 0.5),
+               "time_series_ratio_median": percentile(&ratio, 0.5)})
+    );
+}
+
+/// The first `method` object of a document (it names the frames analysed).
+fn find_method(v: &serde_json::Value) -> Option<&serde_json::Value> {
+    match v {
+        serde_json::Value::Object(m) => m
+            .get("method")
+            .filter(|m| m.get("n_frames").is_some())
+            .or_else(|| m.values().find_map(find_method)),
+        _ => None,
+    }
+}

@@ -216,17 +216,52 @@ pub(crate) fn read_text(path: &Path) -> Result<String, StorageError> {
 /// fields and, for a tab-separated line, the 0-based index of the first empty field between two
 /// non-empty ones (`a\t\tb`), which is an error in a data row.
 fn split_fields(line: &str) -> (Vec<&str>, Option<usize>) {
+    let mut fields = Vec::new();
+    let empty = split_fields_into(line, &mut fields);
+    (fields, empty)
+}
+
+/// [`split_fields`] into a buffer the caller reuses from row to row (a trial's files have
+/// tens of thousands of fields: no allocation per row).
+fn split_fields_into<'a>(line: &'a str, fields: &mut Vec<&'a str>) -> Option<usize> {
+    fields.clear();
     if line.contains('\t') {
-        let mut fields: Vec<&str> = line.split('\t').map(str::trim).collect();
+        // By bytes: `str::split` searches each field with memchr, whose set-up costs more
+        // than the short fields it scans.
+        let mut start = 0;
+        for (i, &b) in line.as_bytes().iter().enumerate() {
+            if b == b'\t' {
+                fields.push(trim(&line[start..i]));
+                start = i + 1;
+            }
+        }
+        fields.push(trim(&line[start..]));
         while fields.last() == Some(&"") {
             fields.pop();
         }
         let lead = fields.iter().take_while(|f| f.is_empty()).count();
         fields.drain(..lead);
-        let empty = fields.iter().position(|f| f.is_empty());
-        (fields, empty)
+        fields.iter().position(|f| f.is_empty())
     } else {
-        (line.split_whitespace().collect(), None)
+        fields.extend(line.split_whitespace());
+        None
+    }
+}
+
+/// `str::trim`, with a shortcut for a field that has no white space at either end (most
+/// fields of most files): the same result.
+fn trim(s: &str) -> &str {
+    let b = s.as_bytes();
+    match (b.first(), b.last()) {
+        (Some(&f), Some(&l))
+            if f.is_ascii()
+                && l.is_ascii()
+                && !(f as char).is_whitespace()
+                && !(l as char).is_whitespace() =>
+        {
+            s
+        }
+        _ => s.trim(),
     }
 }
 
@@ -239,6 +274,98 @@ fn number_hint(token: &str) -> Option<String> {
     } else {
         None
     }
+}
+
+/// Reads a data row of exactly `n_fields` tab-separated plain decimals (`-101.5119767`: sign,
+/// digits, at most one point; spaces around a value, trailing tabs) into `values`, and says
+/// whether it could. Any other row — another separator, an exponent, an empty field, a wrong
+/// count, anything not a number — is left to the general path, which reads it (or says what
+/// is wrong) as before; what this one reads is what the general path would, bit for bit.
+fn plain_row(line: &str, n_fields: usize, values: &mut Vec<f64>) -> bool {
+    values.clear();
+    let b = line.as_bytes();
+    let mut i = 0;
+    loop {
+        let j = b[i..]
+            .iter()
+            .position(|&c| c == b'\t')
+            .map_or(b.len(), |p| i + p);
+        let field = trim_spaces(&line[i..j]);
+        if field.is_empty() {
+            // only the row's trailing tabs (after at least one) may leave empty fields
+            return values.len() == n_fields
+                && i > 0
+                && b[i..].iter().all(|&c| matches!(c, b'\t' | b' ' | b'\r'));
+        }
+        if values.len() == n_fields {
+            return false;
+        }
+        match plain_decimal(field) {
+            Some(v) => values.push(v),
+            None => return false,
+        }
+        if j == b.len() {
+            return values.len() == n_fields && i > 0;
+        }
+        i = j + 1;
+    }
+}
+
+/// `s` without the spaces (and carriage returns) at either end.
+fn trim_spaces(s: &str) -> &str {
+    s.trim_matches(|c| c == ' ' || c == '\r')
+}
+
+/// Powers of ten exact in binary64 (10^22 is the largest).
+const EXACT_POW10: [f64; 23] = [
+    1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16,
+    1e17, 1e18, 1e19, 1e20, 1e21, 1e22,
+];
+
+/// A plain decimal (`-101.5119767`: sign, digits, at most one point, at least one digit) as
+/// `str::parse::<f64>` reads it, or None for anything else. Its digits m < 2^53 with k ≤ 22 of
+/// them after the point give m / 10^k, both exact in binary64, so one correctly rounded
+/// division is the correctly rounded value that `parse` gives (Clinger's fast path). Longer
+/// ones (CMC writes 20 significant digits, zero-padded) go to `parse`, their fraction's
+/// trailing zeros cut: the same number, within the digits its fast path reads.
+fn plain_decimal(token: &str) -> Option<f64> {
+    let b = token.as_bytes();
+    let (negative, digits) = match b.first()? {
+        b'-' => (true, &b[1..]),
+        b'+' => (false, &b[1..]),
+        _ => (false, b),
+    };
+    let (mut m, mut long, mut n, mut point) = (0u64, false, 0usize, None);
+    for (idx, &c) in digits.iter().enumerate() {
+        let d = c.wrapping_sub(b'0');
+        if d < 10 {
+            n += 1;
+            if m < 1 << 53 {
+                m = m * 10 + u64::from(d);
+            } else {
+                long = true;
+            }
+        } else if c == b'.' && point.is_none() {
+            point = Some(idx);
+        } else {
+            return None;
+        }
+    }
+    if n == 0 {
+        return None;
+    }
+    let k = point.map_or(0, |p| digits.len() - p - 1);
+    if !long && m < 1 << 53 && k < EXACT_POW10.len() {
+        let v = m as f64 / EXACT_POW10[k];
+        return Some(if negative { -v } else { v });
+    }
+    let mut end = b.len();
+    if point.is_some() {
+        while b[end - 1] == b'0' && b[end - 2] != b'.' {
+            end -= 1;
+        }
+    }
+    token[..end].parse::<f64>().ok().filter(|v| v.is_finite())
 }
 
 /// Parse one value; `label` names the column in errors.
@@ -521,39 +648,54 @@ impl Storage {
         let mut time: Vec<f64> = Vec::new();
         let mut columns: Vec<Vec<f64>> = vec![Vec::new(); n_fields - 1];
         let mut previous_line = 0;
+        let mut fields: Vec<&str> = Vec::with_capacity(n_fields);
+        let mut values: Vec<f64> = Vec::with_capacity(n_fields);
         for (idx, raw) in lines.iter().enumerate().skip(label_idx + 1) {
             let lineno = idx + 1;
-            if raw.trim().is_empty() {
+            // Most rows are tab-separated plain decimals: read in one pass; any other row
+            // (and every error) by the general path below.
+            let fast = plain_row(raw, n_fields, &mut values);
+            let empty = if fast {
+                None
+            } else {
+                split_fields_into(raw, &mut fields)
+            };
+            if !fast && fields.is_empty() {
                 continue;
             }
-            let (fields, empty) = split_fields(raw);
-            if let Some(k) = empty {
-                return Err(err("empty value between two tabs".to_string())
-                    .at_line(lineno)
-                    .in_column(all_labels.get(k).cloned().unwrap_or_default()));
-            }
-            if fields.len() != n_fields {
-                let mut e = if fields.len() < n_fields {
-                    err(format!(
-                        "too few values: {} instead of {n_fields} (time + {} columns)",
-                        fields.len(),
-                        n_fields - 1
-                    ))
-                    .in_column(all_labels[fields.len()].clone())
-                } else {
-                    err(format!(
-                        "too many values: {} instead of {n_fields} (time + {} columns)",
-                        fields.len(),
-                        n_fields - 1
-                    ))
-                };
-                e.line = Some(lineno);
-                if fields.len() < n_fields {
-                    e.hint = Some("the row ends before this column".to_string());
+            if !fast {
+                if let Some(k) = empty {
+                    return Err(err("empty value between two tabs".to_string())
+                        .at_line(lineno)
+                        .in_column(all_labels.get(k).cloned().unwrap_or_default()));
                 }
-                return Err(e);
+                if fields.len() != n_fields {
+                    let mut e = if fields.len() < n_fields {
+                        err(format!(
+                            "too few values: {} instead of {n_fields} (time + {} columns)",
+                            fields.len(),
+                            n_fields - 1
+                        ))
+                        .in_column(all_labels[fields.len()].clone())
+                    } else {
+                        err(format!(
+                            "too many values: {} instead of {n_fields} (time + {} columns)",
+                            fields.len(),
+                            n_fields - 1
+                        ))
+                    };
+                    e.line = Some(lineno);
+                    if fields.len() < n_fields {
+                        e.hint = Some("the row ends before this column".to_string());
+                    }
+                    return Err(e);
+                }
             }
-            let t = parse_value(fields[0], source, lineno, &all_labels[0])?;
+            let t = if fast {
+                values[0]
+            } else {
+                parse_value(fields[0], source, lineno, &all_labels[0])?
+            };
             if let Some(&prev) = time.last() {
                 if t <= prev {
                     let e = err(format!(
@@ -573,8 +715,14 @@ impl Storage {
                 }
             }
             time.push(t);
-            for (k, token) in fields[1..].iter().enumerate() {
-                columns[k].push(parse_value(token, source, lineno, &all_labels[k + 1])?);
+            if fast {
+                for (column, &v) in columns.iter_mut().zip(&values[1..]) {
+                    column.push(v);
+                }
+            } else {
+                for (k, token) in fields[1..].iter().enumerate() {
+                    columns[k].push(parse_value(token, source, lineno, &all_labels[k + 1])?);
+                }
             }
             previous_line = lineno;
         }
@@ -1127,5 +1275,101 @@ mod tests {
             .message
             .contains("empty"));
         assert_eq!(f(vec!["a"], vec![], vec![vec![]]).source, "<request>");
+    }
+}
+#[cfg(test)]
+mod plain_row_tests {
+    use super::{parse_value, plain_row, split_fields};
+
+    /// What the general path reads from a row: its fields, each parsed by `str::parse`.
+    fn general(line: &str, n: usize) -> Option<Vec<f64>> {
+        let (fields, empty) = split_fields(line);
+        if empty.is_some() || fields.len() != n {
+            return None;
+        }
+        fields
+            .iter()
+            .map(|f| parse_value(f, "", 1, "").ok())
+            .collect()
+    }
+
+    /// Every row the one-pass reader accepts, it reads bit for bit as the general path does;
+    /// rows it leaves to the general path are those with anything unusual.
+    #[test]
+    fn plain_rows_read_as_the_general_path_reads_them() {
+        // a small deterministic generator (xorshift)
+        let mut x: u64 = 0x9E37_79B9_7F4A_7C15;
+        let mut next = move || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            x
+        };
+        let pieces = ["", "-", "+", " ", "  ", "."];
+        let mut accepted = 0;
+        for _ in 0..20_000 {
+            let n = 1 + (next() % 6) as usize;
+            let mut line = String::new();
+            for f in 0..n {
+                if f > 0 {
+                    line.push('\t');
+                }
+                let r = next();
+                if r % 7 == 0 {
+                    line.push_str(pieces[(r / 7 % 6) as usize]);
+                }
+                let int_digits = (next() % 21) as usize;
+                for _ in 0..int_digits {
+                    line.push(char::from(b'0' + (next() % 10) as u8));
+                }
+                if next() % 3 > 0 {
+                    line.push('.');
+                    let frac = (next() % 25) as usize;
+                    for _ in 0..frac {
+                        let d = if next() % 4 == 0 { 0 } else { next() % 10 };
+                        line.push(char::from(b'0' + d as u8));
+                    }
+                    for _ in 0..(next() % 8) {
+                        line.push('0');
+                    }
+                }
+                if next() % 11 == 0 {
+                    line.push_str(["e5", " ", "x", "\r", "\t"][(next() % 5) as usize]);
+                }
+            }
+            if next() % 5 == 0 {
+                line.push_str("\t\t");
+            }
+            let mut values = Vec::new();
+            if plain_row(&line, n, &mut values) {
+                accepted += 1;
+                let expected = general(&line, n).unwrap_or_else(|| panic!("{line:?}"));
+                let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(&values), bits(&expected), "{line:?}");
+            }
+        }
+        assert!(
+            accepted > 5_000,
+            "only {accepted} rows took the one-pass reader"
+        );
+        // rows it must leave to the general path
+        let mut v = Vec::new();
+        for line in [
+            "1\t\t2", "\t1\t2", "1 2", "1e5\t2", "1\t2\t3", "1", "-\t2", ".\t2", "1\t2x",
+        ] {
+            assert!(!plain_row(line, 2, &mut v), "{line:?}");
+        }
+        assert!(plain_row(
+            "  0.83000000000000007000\t     -1.46993446601902700000\t\t",
+            2,
+            &mut v
+        ));
+        assert_eq!(
+            v,
+            vec![
+                "0.83000000000000007".parse::<f64>().unwrap(),
+                -1.469934466019027
+            ]
+        );
     }
 }

@@ -7,7 +7,8 @@
 #   tools/bench/profile_request.sh [PATTERN]
 #
 # PATTERN picks the benchmark request by its file name (default: the gait2354 100-frame swing
-# with the model inline; needs ../shared). GAITDECOMP_BIN profiles another build of the server
+# with the model inline; needs ../shared; 'gait2354-left-swing-files' is the lab's files as
+# multipart, issue #12's request). GAITDECOMP_BIN profiles another build of the server
 # (an older commit's, say) on the same request. Needs valgrind and curl.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -17,7 +18,12 @@ trap 'rm -rf "$work"' EXIT
 cargo build --release --quiet
 bin="${GAITDECOMP_BIN:-target/release/gaitdecomp}"
 GAITDECOMP_BENCH_BODIES="$work" cargo test --release --quiet --test service_bench -- --ignored --nocapture >/dev/null
-body="$(ls "$work"/$pattern.json 2>/dev/null | head -1 || true)"
+body="$(ls "$work"/$pattern.json "$work"/$pattern.multipart 2>/dev/null | head -1 || true)"
+content_type="application/json"
+if [[ "$body" == *.multipart ]]; then
+    # tests/service_bench.rs's multipart_body: a fixed boundary.
+    content_type="multipart/form-data; boundary=gaitdecomp-bench-boundary-7d1f0c"
+fi
 if [ -z "$body" ]; then
     echo "no benchmark request matches '$pattern'; there are:" >&2
     ls "$work" >&2
@@ -35,11 +41,23 @@ done
 if [[ "$body" == *registered* ]]; then
     echo "(the registered-model request needs --models-dir: profile an inline one)" >&2
 fi
-curl -s -o "$work/answer.json" -w "HTTP %{http_code}, answer %{size_download} bytes\n" \
-    -H 'content-type: application/json' --data-binary @"$body" "http://127.0.0.1:$port/v1/$route"
+send() {
+    curl -s -o "$work/answer.json" -w "HTTP %{http_code}, answer %{size_download} bytes\n" \
+        -H "content-type: $content_type" --data-binary @"$body" "http://127.0.0.1:$port/v1/$route"
+}
+send
+# The steady state: the inline model is in the service's cache of parsed models from the
+# first request on (a lab sends the same subject's .osim with every trial); PROFILE_COLD=1
+# profiles the first request instead.
+if [ -z "${PROFILE_COLD:-}" ]; then
+    callgrind_control --zero "$pid" >/dev/null
+    send
+fi
 kill -TERM "$pid"
 wait "$pid" || true
 echo "request: $(basename "$body")"
+# PROFILE_KEEP=<file> keeps the whole profile (for callgrind_annotate).
+[ -n "${PROFILE_KEEP:-}" ] && cp "$work/cg.out" "$PROFILE_KEEP"
 callgrind_annotate --tree=calling --inclusive=yes "$work/cg.out" 2>/dev/null | python3 -c '
 import re, sys
 # Blocks of the calling tree: a "*" line (a function, inclusive cost) and its "> " callees.
