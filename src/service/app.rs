@@ -65,6 +65,17 @@ pub struct AppState {
 }
 
 impl AppState {
+    /// Threads for the frames of the job now starting on the pool: all the workers when no
+    /// other job runs (a lone request's answer comes sooner), else one (under load, one job
+    /// per core is the throughput). The frames are independent: the answer is the same.
+    pub fn frame_threads(&self) -> usize {
+        if self.pool.running() <= 1 {
+            self.pool.workers()
+        } else {
+            1
+        }
+    }
+
     pub fn new(config: Config) -> Result<AppState, String> {
         let registry = Registry::load(config.models_dir.as_deref())?;
         let keys = match &config.api_keys_file {

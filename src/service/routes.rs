@@ -191,9 +191,9 @@ pub fn run_positions_report(job: PositionsJob, names: ReportNames) -> Result<Vec
         })
 }
 
-/// The induced acceleration analysis of a valid job, serialised (the typed document is written
-/// from the results, with no tree between).
-pub fn run_iaa(job: IaaJob) -> Result<Vec<u8>, ApiError> {
+/// The induced acceleration analysis of a valid job on `threads` threads, serialised (the
+/// typed document is written from the results, with no tree between).
+pub fn run_iaa(job: IaaJob, threads: usize) -> Result<Vec<u8>, ApiError> {
     let p = &job.prepared;
     let lib = |e: crate::Error| {
         let at = locate(&e, p.options_at);
@@ -208,7 +208,7 @@ pub fn run_iaa(job: IaaJob) -> Result<Vec<u8>, ApiError> {
     };
     let forces = p.forces.as_ref().or(estimated.as_ref().map(|e| &e.storage));
     let mut problem = problem_for_rows(&p.inputs, rows, forces, job.joint_moments).map_err(lib)?;
-    let run = run_problem_parallel(&problem, 1).map_err(lib)?;
+    let run = run_problem_parallel(&problem, threads).map_err(lib)?;
     if let Some(e) = &estimated {
         problem.warnings.extend(e.warnings.iter().cloned());
     }
@@ -317,7 +317,8 @@ pub async fn induced_positions(
         POSITIONS_ANSWERS,
         |st, bytes, answer| {
             let req: PositionsRequest = parse_json(bytes)?;
-            let job = req.into_job(&st.registry, &st.limits())?;
+            let mut job = req.into_job(&st.registry, &st.limits())?;
+            job.args.threads = st.frame_threads();
             if answer == "text/html" {
                 run_positions_report(
                     job,
@@ -335,7 +336,8 @@ pub async fn induced_positions(
                 model: parts.file_names.get("model").cloned(),
                 trial: parts.file_names.get("kinematics").cloned(),
             };
-            let job = parts.into_positions_job(&st.registry, &st.limits())?;
+            let mut job = parts.into_positions_job(&st.registry, &st.limits())?;
+            job.args.threads = st.frame_threads();
             if answer == "text/html" {
                 run_positions_report(job, names)
             } else {
@@ -358,9 +360,17 @@ pub async fn induced_accelerations(
         JSON_ONLY,
         |st, bytes, _| {
             let req: IaaRequest = parse_json(bytes)?;
-            run_iaa(req.into_job(&st.registry, &st.limits())?)
+            run_iaa(
+                req.into_job(&st.registry, &st.limits())?,
+                st.frame_threads(),
+            )
         },
-        |st, parts, _| run_iaa(parts.into_iaa_job(&st.registry, &st.limits())?),
+        |st, parts, _| {
+            run_iaa(
+                parts.into_iaa_job(&st.registry, &st.limits())?,
+                st.frame_threads(),
+            )
+        },
     )
     .await
 }
