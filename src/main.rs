@@ -43,6 +43,7 @@ enum Document {
     Iaa(Box<iaa::IaaOutput>),
     Evaluate(Box<evaluate::EvaluateOutput>),
     Analyze(Box<gaitdecomp::report::induced_positions::AnalyzeDocument>),
+    StaticOptimization(Box<static_optimization::StaticOptimizationRun>),
 }
 
 /// Writes a command's document to stdout (buffered, locked once). An analysis' document is
@@ -57,6 +58,7 @@ fn write_document(doc: &Document, layout: Layout) -> Result<(), String> {
         }
         Document::Evaluate(e) => json::write_document(e, out, layout),
         Document::Analyze(a) => json::write_document(a, out, layout),
+        Document::StaticOptimization(r) => json::write_document(&r.document(), out, layout),
     };
     // A full disk or a closed file: the document is incomplete, so say so; a reader that
     // stopped reading (`| head`) has what it wanted, as before: exit status 1, no message.
@@ -665,7 +667,7 @@ fn main() -> ExitCode {
             activation_exponent: Some(activation_exponent),
             passive_fiber_force,
         })
-        .map(|(d, w)| (Document::Value(d), w)),
+        .map(|(r, w)| (Document::StaticOptimization(Box::new(r)), w)),
         Command::MakeFixture { out, force } => {
             make_fixture(&out, force).map(|(d, w)| (Document::Value(d), w))
         }

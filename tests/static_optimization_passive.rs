@@ -267,8 +267,8 @@ fn fixture_args(passive: bool) -> StaticOptimizationArgs {
 
 #[test]
 fn built_in_fixture_with_passive_fiber_forces_meets_the_equations_of_motion() {
-    let (on, _) = run(&fixture_args(true)).unwrap();
-    let (off, _) = run(&fixture_args(false)).unwrap();
+    let on = run(&fixture_args(true)).unwrap().0.document_value();
+    let off = run(&fixture_args(false)).unwrap().0.document_value();
     assert_eq!(on["settings"]["passive_fiber_force"], true);
     assert_eq!(off["settings"]["passive_fiber_force"], false);
     let frames_on = on["frames"].as_array().unwrap();

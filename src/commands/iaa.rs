@@ -5,7 +5,6 @@ use std::path::PathBuf;
 use std::sync::Arc;
 
 use nalgebra::DVector;
-use serde_json::Value;
 
 use crate::analysis::generalized_forces::external_load_force;
 use crate::analysis::{
@@ -18,6 +17,7 @@ use crate::io::external_loads::ExternalLoads;
 use crate::io::storage::Storage;
 use crate::model::{Force, ForceElement, Model};
 pub use crate::report::iaa::IaaDocument;
+use crate::report::static_optimization::ForcesReport;
 use crate::trial::angle_units::AngleUnit;
 use crate::trial::{ActuatorForces, AppliedLoad, Kinematics, LoadLayout, LoadSplines};
 
@@ -439,7 +439,9 @@ pub fn read_problem(args: &IaaArgs) -> Result<IaaProblem, Error> {
 
 /// [`read_problem`], and the `forces` block of the answer when the forces were estimated by
 /// static optimization (`estimate_forces`).
-pub fn read_problem_with_forces(args: &IaaArgs) -> Result<(IaaProblem, Option<Value>), Error> {
+pub fn read_problem_with_forces(
+    args: &IaaArgs,
+) -> Result<(IaaProblem, Option<ForcesReport>), Error> {
     passive_needs_estimate(args)?;
     let inputs = read_inputs(args)?;
     let rows = select_rows(&inputs.kinematics, args.from, args.to, &args.times)?;
@@ -869,7 +871,7 @@ pub struct IaaOutput {
     pub problem: IaaProblem,
     pub run: IaaRun,
     /// The `forces` block, when the forces were estimated by static optimization.
-    pub forces: Option<Value>,
+    pub forces: Option<ForcesReport>,
 }
 
 impl IaaOutput {

@@ -5,7 +5,8 @@
 
 use std::path::PathBuf;
 
-use serde_json::{json, Map, Value};
+use serde::Serialize;
+use serde_json::Value;
 
 use crate::analysis::static_optimization::{Bound, SoFrame, StaticOptimizer};
 use crate::commands::evaluate::load_model;
@@ -14,7 +15,8 @@ use crate::dynamics::{self, Data};
 use crate::error::{Error, InputError};
 use crate::io::external_loads::ExternalLoads;
 use crate::io::storage::Storage;
-use crate::model::{Force, Model};
+use crate::model::Model;
+use crate::report::static_optimization::{ForcesReport, ForcesSummary, StaticOptimizationDocument};
 use crate::trial::angle_units::AngleUnit;
 use crate::trial::LoadSplines;
 
@@ -192,7 +194,7 @@ pub struct EstimatedForces {
     pub storage: Storage,
     /// The `forces` block of the answer: method, convergence, the reserves' share, the
     /// activations and forces per frame.
-    pub report: Value,
+    pub report: ForcesReport,
     pub warnings: Vec<String>,
     /// Of `report`, what the analyses' summaries quote: frames solved, of them at a verified
     /// optimum, and the reserves' largest share of the joint moments.
@@ -299,31 +301,19 @@ pub fn estimated_forces_with(
         .filter(|f| !f.frame.solution.optimal)
         .map(|f| kin.time[f.row])
         .collect();
-    let report = json!({
-        "estimated": true,
-        "method": if passive {
-            "static optimization as OpenSim 4.6's StaticOptimization, with the muscles' passive fiber forces (beyond OpenSim, --passive-fiber-force): per frame, the sum of squared activations and controls over every actuator, minimised subject to the equations of motion at the analysed q, u, u̇ (muscles: rigid-tendon active force capacity, activations 0.01..1, plus the elastic passive fiber force along the tendon as a known force; no tendon compliance)"
-        } else {
-            "static optimization as OpenSim 4.6's StaticOptimization: per frame, the sum of squared activations and controls over every actuator, minimised subject to the equations of motion at the analysed q, u, u̇ (muscles: rigid-tendon active force capacity, activations 0.01..1; no passive fiber force, no tendon compliance)"
+    let report = ForcesReport::new(
+        ForcesSummary {
+            passive_fiber_force: passive,
+            optimal_frames: optimal,
+            frames_not_optimal_time_s: not_optimal,
+            eom_residual_max_relative: eom,
+            reserve_share: share,
+            limits,
+            actuators: names,
+            time_s: time,
         },
-        "passive_fiber_force": passive,
-        "note": "the actuator forces were not measured or given: they were estimated by static optimization, and the per-muscle results depend on that estimate",
-        "frames": frames.len(),
-        "optimal_frames": optimal,
-        "frames_not_optimal_time_s": not_optimal,
-        "eom_residual_max_relative": eom,
-        "reserve_share": {
-            "definition": "per frame, sum over coordinates of |required generalized force − the muscles' part| / sum of |required generalized force|",
-            "max": max_share,
-            "mean": share.iter().sum::<f64>() / share.len().max(1) as f64,
-            "per_frame": share,
-        },
-        "limits": limits.report(),
-        "actuators": names,
-        "time_s": time,
-        "activation": frames.iter().map(|f| f.frame.activation.clone()).collect::<Vec<_>>(),
-        "force": frames.iter().map(|f| f.frame.force.clone()).collect::<Vec<_>>(),
-    });
+        &frames,
+    );
     Ok(EstimatedForces {
         storage,
         report,
@@ -334,8 +324,9 @@ pub fn estimated_forces_with(
     })
 }
 
-/// Reads, solves, reports (and writes the .sto files when asked).
-pub fn run(args: &StaticOptimizationArgs) -> Result<(Value, Vec<String>), Error> {
+/// Reads and solves (and writes the .sto files when asked): the run, whose
+/// [`StaticOptimizationRun::document`] is the answer, and the warnings.
+pub fn run(args: &StaticOptimizationArgs) -> Result<(StaticOptimizationRun, Vec<String>), Error> {
     let inputs = read(args)?;
     let run = solve_with_options(
         inputs,
@@ -369,7 +360,7 @@ pub fn run(args: &StaticOptimizationArgs) -> Result<(Value, Vec<String>), Error>
     if let Some(dir) = &args.sto {
         write_sto(&run, dir, &trial_name(&args.kinematics))?;
     }
-    Ok((report(&run), warnings))
+    Ok((run, warnings))
 }
 
 fn trial_name(kinematics: &std::path::Path) -> String {
@@ -384,169 +375,17 @@ fn trial_name(kinematics: &std::path::Path) -> String {
     stem.to_string()
 }
 
-fn kind(model: &Model, i: usize) -> &'static str {
-    model.forces[i].actuator_kind().unwrap_or("actuator")
-}
-
-fn finite_or_null(v: f64) -> Value {
-    if v.is_finite() {
-        json!(v)
-    } else {
-        Value::Null
+impl StaticOptimizationRun {
+    /// The JSON document (layout of the OpenSim reference `static_optimization.json`).
+    pub fn document(&self) -> StaticOptimizationDocument<'_> {
+        StaticOptimizationDocument::new(self)
     }
-}
 
-/// The JSON document (layout of the OpenSim reference `static_optimization.json`).
-pub fn report(run: &StaticOptimizationRun) -> Value {
-    let m = &run.inputs.model;
-    let k = &run.inputs.kinematics;
-    let coords: Vec<&str> = m.coordinates.iter().map(|c| c.name.as_str()).collect();
-    let by_coordinate = |v: &[f64]| -> Value {
-        Value::Object(
-            coords
-                .iter()
-                .zip(v)
-                .map(|(c, x)| (c.to_string(), json!(x)))
-                .collect(),
-        )
-    };
-    let actuators: Vec<Value> = run
-        .actuators
-        .iter()
-        .map(|&i| {
-            let f = &m.forces[i];
-            let mut a = Map::new();
-            a.insert("name".into(), json!(f.name));
-            a.insert("class".into(), json!(f.class));
-            a.insert("kind".into(), json!(kind(m, i)));
-            a.insert("min_control".into(), finite_or_null(f.control_range[0]));
-            a.insert("max_control".into(), finite_or_null(f.control_range[1]));
-            if !f.force.is_muscle() {
-                a.insert("optimal_force".into(), json!(f.force.optimal_force()));
-            }
-            if let Force::CoordinateActuator { coordinate, .. } = f.force {
-                a.insert("coordinate".into(), json!(m.coordinates[coordinate].name));
-            }
-            Value::Object(a)
-        })
-        .collect();
-    let names: Vec<&str> = run
-        .actuators
-        .iter()
-        .map(|&i| m.forces[i].name.as_str())
-        .collect();
-    let mut worst_eom = 0.0f64;
-    let frames: Vec<Value> = run
-        .frames
-        .iter()
-        .map(|sf| {
-            let f = &sf.frame;
-            let s = &f.solution;
-            let (eom, relative) = (f.eom_residual_max_abs(), f.eom_residual_relative());
-            worst_eom = worst_eom.max(relative);
-            let at = |b: Bound| -> Vec<&str> {
-                names
-                    .iter()
-                    .zip(&s.bound)
-                    .filter(|(_, x)| **x == b)
-                    .map(|(n, _)| *n)
-                    .collect()
-            };
-            let muscle_field = |g: &dyn Fn(&crate::analysis::static_optimization::MuscleCapacity) -> Option<f64>| -> Value {
-                f.muscles.iter().map(|c| g(c).map_or(Value::Null, |v| json!(v))).collect()
-            };
-            json!({
-                "time_s": k.time[sf.row],
-                "kinematics_row": sf.row,
-                "activation": f.activation,
-                "force": f.force,
-                "passive_force": f.passive_force,
-                "max_force": f.max_force,
-                "objective": f.objective,
-                "objective_muscles": f.objective_muscles,
-                "at_bound": {"lower": at(Bound::Lower), "upper": at(Bound::Upper)},
-                "tau_required": by_coordinate(&f.tau_required),
-                "eom_residual": by_coordinate(&f.eom_residual),
-                "convergence": {
-                    "optimal": s.optimal,
-                    "note": s.note,
-                    "interior_point": {"solver": "clarabel", "status": s.interior_point_status, "iterations": s.interior_point_iterations},
-                    "active_set_steps": s.active_set_steps,
-                    "primal_residual": s.primal_residual,
-                    "eom_residual_max_abs": eom,
-                    "eom_residual_relative": relative,
-                    "bound_violation": s.bound_violation,
-                    "min_bound_multiplier": finite_or_null(s.min_bound_multiplier),
-                },
-                "muscles": {
-                    "mtu_length_m": muscle_field(&|c| Some(c.mtu_length)),
-                    "mtu_lengthening_speed_m_s": muscle_field(&|c| Some(c.mtu_lengthening_speed)),
-                    "fiber_length_m": muscle_field(&|c| Some(c.capacity.fiber_length)),
-                    "fiber_velocity_m_s": muscle_field(&|c| c.capacity.fiber_velocity),
-                    "pennation_angle_rad": muscle_field(&|c| c.capacity.pennation_angle),
-                    "active_force_length_multiplier": muscle_field(&|c| c.capacity.active_force_length),
-                    "force_velocity_multiplier": muscle_field(&|c| c.capacity.force_velocity),
-                    "max_active_force_N": muscle_field(&|c| Some(c.capacity.max_force)),
-                    "passive_force_length_multiplier": muscle_field(&|c| c.passive.map(|p| p.multiplier)),
-                    "passive_fiber_force_along_tendon_N": muscle_field(&|c| c.passive.map(|p| p.force_along_tendon)),
-                },
-            })
-        })
-        .collect();
-    let optimal = run
-        .frames
-        .iter()
-        .filter(|f| f.frame.solution.optimal)
-        .count();
-    let p = run.activation_exponent;
-    let (objective, solver) = if p == 2.0 {
-        (
-            "sum of squared activations and controls over every actuator (activation_exponent 2)"
-                .to_string(),
-            "clarabel (interior point), then the exact active-set finish (see convergence)",
-        )
-    } else {
-        (
-            format!("sum of |activation or control|^{p} over every actuator (activation_exponent {p}; OpenSim's default and reference runs use 2)"),
-            "clarabel with power cones (interior point), then Newton's method on the KKT conditions of its active set, verified (see convergence)",
-        )
-    };
-    let passive = run.passive_fiber_force;
-    let (constraints, force_note, not_included) = if passive {
-        (
-            "sum_i R_i Fmax_i x_i = M u̇ − G − C − F_ext − F_passive − sum_m R_m F_PE,m on every coordinate, F_PE,m each muscle's elastic passive fiber force along the tendon with a rigid tendon (beyond OpenSim: --passive-fiber-force)",
-            "x Fmax + the muscle's passive fiber force (passive_force, per frame; 0 for other actuators); the _force.sto file too",
-            json!(["fiber damping", "tendon compliance", "muscle states"]),
-        )
-    } else {
-        (
-            "sum_i R_i Fmax_i x_i = M u̇ − G − C − F_ext − F_passive on every coordinate",
-            "x Fmax (passive_force is 0: --passive-fiber-force was off, as OpenSim)",
-            json!(["passive fiber force", "tendon compliance", "muscle states"]),
-        )
-    };
-    json!({
-        "generator": {"software": "gaitdecomp", "version": env!("CARGO_PKG_VERSION"), "analysis": "static optimization"},
-        "settings": {
-            "objective": objective,
-            "constraints": constraints,
-            "passive_fiber_force": passive,
-            "max_force": "muscles: OpenSim's calcInextensibleTendonActiveFiberForce(state, 1) (use_muscle_physiology): the rigid-tendon active fiber force at activation 1, along the tendon for Thelen2003Muscle and Millard2012EquilibriumMuscle, the fiber's own for DeGrooteFregly2016Muscle (as OpenSim returns it); other actuators: optimal_force",
-            "force": force_note,
-            "not_included": not_included,
-            "solver": solver,
-            "kinematics": run.inputs.processing,
-        },
-        "coordinates": coords,
-        "actuators": actuators,
-        "frames": frames,
-        "checks": {
-            "frames": run.frames.len(),
-            "optimal_frames": optimal,
-            "eom_residual_max_relative": worst_eom,
-            "limits": limits(m, &run.actuators, &run.frames, &k.time).report(),
-        },
-    })
+    /// The document as a `serde_json::Value`, for callers that index it by name (tests, tools);
+    /// the CLI writes the typed document directly.
+    pub fn document_value(&self) -> Value {
+        serde_json::to_value(self.document()).unwrap_or(Value::Null)
+    }
 }
 
 /// OpenSim's `<trial>_StaticOptimization_activation.sto` and `_force.sto` (one column per
@@ -610,6 +449,7 @@ fn write_sto(run: &StaticOptimizationRun, dir: &std::path::Path, trial: &str) ->
 /// (force capacity zero: fiber at its minimum length, or shortening at its maximum speed).
 /// Each as `name (frames, t = first–last s)`, in ForceSet order; also in the answer's
 /// `forces.limits`.
+#[derive(Debug, Clone, Serialize)]
 pub struct Limits {
     pub actuators_at_bounds: Vec<String>,
     pub muscles_at_full_activation: Vec<String>,
@@ -667,14 +507,6 @@ impl Limits {
             ));
         }
         w
-    }
-
-    pub fn report(&self) -> Value {
-        json!({
-            "actuators_at_bounds": self.actuators_at_bounds,
-            "muscles_at_full_activation": self.muscles_at_full_activation,
-            "muscles_without_capacity": self.muscles_without_capacity,
-        })
     }
 }
 

@@ -9,7 +9,6 @@
 use nalgebra::Vector3;
 use serde::ser::{SerializeMap, Serializer};
 use serde::Serialize;
-use serde_json::Value;
 
 use super::json::{Entries, KeyPlan, Seq};
 use crate::analysis::{ContactModel, IaaFrame, SwitchRule};
@@ -17,6 +16,7 @@ use crate::commands::iaa::{IaaProblem, IaaRun};
 use crate::dynamics::{self, Data};
 use crate::error::{Error, InputError};
 use crate::model::{Force, ForceElement, Model};
+use crate::report::static_optimization::ForcesReport;
 
 /// The `iaa` document of a run: serialize it (it borrows the problem and the run).
 pub struct IaaDocument<'a> {
@@ -32,7 +32,7 @@ pub struct IaaDocument<'a> {
     points_in_body: Vec<Vec<[f64; 3]>>,
     checks: Checks,
     /// The `forces` block (static optimization's estimate), last, when the forces were estimated.
-    forces: Option<&'a Value>,
+    forces: Option<&'a ForcesReport>,
 }
 
 /// The per-coordinate checks over all frames.
@@ -52,7 +52,7 @@ impl<'a> IaaDocument<'a> {
     pub fn new(
         problem: &'a IaaProblem,
         run: &'a IaaRun,
-        forces: Option<&'a Value>,
+        forces: Option<&'a ForcesReport>,
     ) -> Result<Self, Error> {
         let m = &problem.model;
         let k = &problem.kinematics;

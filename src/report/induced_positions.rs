@@ -11,9 +11,9 @@ use std::collections::BTreeMap;
 
 use serde::ser::{SerializeMap, Serializer};
 use serde::Serialize;
-use serde_json::Value;
 
 use super::json::{Entries, KeyPlan, Pairs, Seq};
+use super::static_optimization::ForcesReport;
 use crate::analysis::induced_positions::{FrameSeries, InducedPositions};
 use crate::commands::iaa::{IaaProblem, IaaRun};
 use crate::model::Model;
@@ -551,7 +551,7 @@ struct PerUnitForceBlock<'a> {
 /// The `forces` block.
 pub enum ForcesBlock {
     /// Static optimization's report.
-    Estimated(Value),
+    Estimated(ForcesReport),
     /// `{"estimated": false, "given": …}`
     NotEstimated { given: bool },
 }
