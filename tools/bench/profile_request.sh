@@ -16,7 +16,7 @@ work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 cargo build --release --quiet
 bin="${GAITDECOMP_BIN:-target/release/gaitdecomp}"
-GAITDECOMP_BENCH_BODIES="$work" cargo test --release --quiet --test service_bench -- --ignored --nocapture >/dev/null
+GAITDECOMP_BENCH_BODIES="$work" cargo test --release --quiet --test service -- --ignored --nocapture bench:: >/dev/null
 body="$(ls "$work"/$pattern.json 2>/dev/null | head -1 || true)"
 if [ -z "$body" ]; then
     echo "no benchmark request matches '$pattern'; there are:" >&2

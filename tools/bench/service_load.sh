@@ -4,4 +4,4 @@
 # ../shared is present, on gait2354; as JSON and as the HTML report (Accept: text/html). Release build.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-cargo test --release --test service_bench -- --ignored --nocapture 2>&1 | grep -E "analyses/s|HTML/JSON|skipped|test result"
+cargo test --release --test service -- --ignored --nocapture bench:: 2>&1 | grep -E "analyses/s|HTML/JSON|skipped|test result"

@@ -1,12 +1,9 @@
 //! Bad input over HTTP: each malformed request gets its own 4xx problem (RFC 9457, a stable
 //! `type`, where it is and how to fix it), never a 500 and never a 200 with partial numbers.
 
-#[path = "service_support.rs"]
-mod support;
-
+use crate::support::*;
 use reqwest::blocking::multipart::{Form, Part};
 use serde_json::{json, Value};
-use support::*;
 
 const IP: &str = "/v1/induced-positions";
 const IAA: &str = "/v1/induced-accelerations";

@@ -3,15 +3,12 @@
 //! is refused with a pointer to that field) and no undocumented field is accepted; the spec's
 //! examples are real requests that succeed.
 
-#[path = "service_support.rs"]
-mod support;
-
 use std::collections::BTreeSet;
 
+use crate::support::*;
 use gaitdecomp::service::ROUTES;
 use reqwest::blocking::multipart::{Form, Part};
 use serde_json::{json, Value};
-use support::*;
 
 fn resolve<'a>(spec: &'a Value, v: &'a Value) -> &'a Value {
     match v.get("$ref").and_then(Value::as_str) {

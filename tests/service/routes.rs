@@ -2,14 +2,10 @@
 //! the CLI's (the library's file-reading path) bit for bit, on the built-in model (no shared
 //! data needed) and on the ../shared gait2354 trial.
 
-#[path = "common/mod.rs"]
-mod common;
-#[path = "service_support.rs"]
-mod support;
-
+use crate::common;
+use crate::support::*;
 use reqwest::blocking::multipart::{Form, Part};
 use serde_json::{json, Value};
-use support::*;
 
 /// `gaitdecomp analyze` on the files, with extra flags, values at t1 only (the service's
 /// default, `time_series` not asked).

@@ -3,15 +3,11 @@
 //! the HTML report (`Accept: text/html`). Ignored by default; run with
 //! `tools/bench/service_load.sh` (release build, loopback only, bounded).
 
-#[path = "common/mod.rs"]
-mod common;
-#[path = "service_support.rs"]
-mod support;
-
 use std::time::{Duration, Instant};
 
+use crate::common;
+use crate::support::*;
 use serde_json::json;
-use support::*;
 
 fn percentile(sorted: &[f64], p: f64) -> f64 {
     let i = ((sorted.len() as f64 - 1.0) * p).round() as usize;

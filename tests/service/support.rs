@@ -1,4 +1,4 @@
-//! Helpers of the service tests (included by each `tests/service_*.rs` with `#[path]`): a real
+//! Helpers of the service tests (the `support` module of `tests/service/main.rs`): a real
 //! server on an ephemeral loopback port, a real HTTP client, and requests built from the
 //! built-in model (no shared data needed) or from the ../shared trial files.
 #![allow(dead_code)]
@@ -98,7 +98,7 @@ pub fn default_model() -> Model {
 
 /// The OpenAPI document.
 pub fn spec() -> Value {
-    serde_norway::from_str(include_str!("../openapi/openapi.yaml")).unwrap()
+    serde_norway::from_str(include_str!("../../openapi/openapi.yaml")).unwrap()
 }
 
 /// A spec example's value.

@@ -7,17 +7,13 @@
 //! Chromium is needed for the rendering checks: absent, they are skipped with a printed line
 //! (a failure when `GAITDECOMP_REQUIRE_SHARED=1`, as in CI, where `.ci/run` installs it).
 
-#[path = "common/mod.rs"]
-mod common;
-#[path = "service_support.rs"]
-mod support;
-
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+use crate::common;
+use crate::support::*;
 use reqwest::blocking::multipart::{Form, Part};
 use serde_json::Value;
-use support::*;
 
 const FIXTURE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/fixtures/trials/default_swing");
 const MODEL: &str = concat!(

@@ -5,14 +5,11 @@
 //! No wall-clock budget is asserted (a loaded or slow machine is not a failure): the times are
 //! printed for information, and speed is measured by `tools/bench/service_load.sh`.
 
-#[path = "service_support.rs"]
-mod support;
-
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
-use support::*;
+use crate::support::*;
 
 #[test]
 fn ten_times_capacity_gives_results_or_503_and_recovers() {

@@ -3,14 +3,10 @@
 //! CLI's `--forces static-optimization` on the same files, both routes; requests that mix the
 //! two ways are precise 422s. On the ../shared gait2354 left swing (IK-era CMC states).
 
-#[path = "common/mod.rs"]
-mod common;
-#[path = "service_support.rs"]
-mod support;
-
+use crate::common;
+use crate::support::*;
 use reqwest::blocking::multipart::{Form, Part};
 use serde_json::{json, Value};
-use support::*;
 
 #[test]
 fn estimated_forces_over_http_equal_the_cli() {
