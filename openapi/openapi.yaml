@@ -230,7 +230,7 @@ paths:
     get:
       operationId: metrics
       summary: Prometheus text metrics
-      description: gaitdecomp_requests_total{route,method,status}, gaitdecomp_request_duration_seconds (histogram by route), gaitdecomp_queue_depth, gaitdecomp_workers_busy, gaitdecomp_workers, gaitdecomp_queue_capacity, gaitdecomp_rejected_total, gaitdecomp_deadline_exceeded_total, gaitdecomp_panics_total.
+      description: gaitdecomp_requests_total{route,method,status}, gaitdecomp_request_duration_seconds (histogram by route), gaitdecomp_queue_depth, gaitdecomp_workers_busy, gaitdecomp_workers, gaitdecomp_queue_capacity, gaitdecomp_rejected_total, gaitdecomp_deadline_exceeded_total, gaitdecomp_panics_total (written by prometheus-client; the series of a metric in no fixed order).
       security: [{}]
       responses:
         '200':

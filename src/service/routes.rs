@@ -100,23 +100,17 @@ where
     match state.pool.run(deadline, f).await {
         Ok(r) => r,
         Err(PoolError::Busy) => {
-            state
-                .metrics
-                .rejected_overloaded
-                .fetch_add(1, Ordering::Relaxed);
+            state.metrics.rejected_overloaded.inc();
             Err(ApiError::Overloaded { retry_after_s: 1 })
         }
         Err(PoolError::Deadline) => {
-            state
-                .metrics
-                .deadline_exceeded
-                .fetch_add(1, Ordering::Relaxed);
+            state.metrics.deadline_exceeded.inc();
             Err(ApiError::DeadlineExceeded {
                 deadline_ms: state.config.deadline.as_millis() as u64,
             })
         }
         Err(PoolError::Panicked(msg)) => {
-            state.metrics.panics.fetch_add(1, Ordering::Relaxed);
+            state.metrics.panics.inc();
             tracing::error!(panic = %msg, "an analysis panicked");
             Err(ApiError::Internal {
                 detail: "the analysis failed unexpectedly; the service goes on (please report with the request id)".into(),
@@ -474,7 +468,7 @@ pub async fn metrics(State(state): State<Arc<AppState>>) -> Response {
     let mut r = text.into_response();
     r.headers_mut().insert(
         header::CONTENT_TYPE,
-        HeaderValue::from_static("text/plain; version=0.0.4; charset=utf-8"),
+        HeaderValue::from_static(crate::service::metrics::CONTENT_TYPE),
     );
     r
 }
