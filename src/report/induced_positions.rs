@@ -549,6 +549,8 @@ struct PerUnitForceBlock<'a> {
 }
 
 /// The `forces` block.
+// One per document, moved once into it: boxing the large variant would buy nothing.
+#[allow(clippy::large_enum_variant)]
 pub enum ForcesBlock {
     /// Static optimization's report.
     Estimated(ForcesReport),

@@ -29,11 +29,11 @@ pub struct ForcesReport {
     method: &'static str,
     passive_fiber_force: bool,
     note: &'static str,
-    pub frames: usize,
-    pub optimal_frames: usize,
+    frames: usize,
+    optimal_frames: usize,
     frames_not_optimal_time_s: Vec<f64>,
     eom_residual_max_relative: f64,
-    pub reserve_share: ReserveShare,
+    reserve_share: ReserveShare,
     limits: Limits,
     actuators: Vec<String>,
     time_s: Vec<f64>,
@@ -45,9 +45,9 @@ pub struct ForcesReport {
 #[derive(Debug, Clone, Serialize)]
 pub struct ReserveShare {
     definition: &'static str,
-    pub max: f64,
-    pub mean: f64,
-    pub per_frame: Vec<f64>,
+    max: f64,
+    mean: f64,
+    per_frame: Vec<f64>,
 }
 
 /// What [`ForcesReport::new`] reports besides the frames themselves.
