@@ -11,9 +11,9 @@ use std::collections::BTreeMap;
 
 use serde::ser::{SerializeMap, Serializer};
 use serde::Serialize;
-use serde_json::Value;
 
 use super::json::{Entries, KeyPlan, Pairs, Seq};
+use super::static_optimization::ForcesReport;
 use crate::analysis::induced_positions::{FrameSeries, InducedPositions};
 use crate::commands::iaa::{IaaProblem, IaaRun};
 use crate::model::Model;
@@ -549,9 +549,11 @@ struct PerUnitForceBlock<'a> {
 }
 
 /// The `forces` block.
+// One per document, moved once into it: boxing the large variant would buy nothing.
+#[allow(clippy::large_enum_variant)]
 pub enum ForcesBlock {
     /// Static optimization's report.
-    Estimated(Value),
+    Estimated(ForcesReport),
     /// `{"estimated": false, "given": …}`
     NotEstimated { given: bool },
 }

@@ -14,8 +14,8 @@ POST /v1/induced-positions, asking for the left swing from toe-off to peak knee 
 service from the data). How long does the answer take, and how many such analyses does the service
 answer per second, against what OpenSim takes for the induced acceleration analysis of the same frames?
 
-gaitdecomp side (what is timed): `cargo test --release --test service_bench -- --ignored
-multipart_left_swing` (tests/service_bench.rs): a real server on loopback (one worker per core), a real
+gaitdecomp side (what is timed): `cargo test --release --test service -- --ignored
+bench::multipart_left_swing` (tests/service/bench.rs): a real server on loopback (one worker per core), a real
 client (reqwest) sending the same body bytes every time. The first answer names the frames analysed.
 Then --requests sequential requests (p50, p99: the whole request -- upload, multipart parsing, the
 inline model found in the service's cache of parsed models after the first request, every file parsed
@@ -56,8 +56,8 @@ REPO = base.REPO
 def run_service_bench(requests):
     """The Rust benchmark; its human lines to stderr, its BENCH lines parsed."""
     env = dict(os.environ, GAITDECOMP_BENCH_N=str(requests))
-    cmd = ["cargo", "test", "--release", "--quiet", "--test", "service_bench", "--",
-           "--ignored", "--nocapture", "--exact", "multipart_left_swing"]
+    cmd = ["cargo", "test", "--release", "--quiet", "--test", "service", "--",
+           "--ignored", "--nocapture", "--exact", "bench::multipart_left_swing"]
     p = subprocess.run(cmd, cwd=REPO, env=env, capture_output=True, text=True)
     if p.returncode != 0:
         raise SystemExit(f"failed: {' '.join(cmd)}\n{p.stdout}\n{p.stderr}")

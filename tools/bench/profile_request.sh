@@ -17,11 +17,11 @@ work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 cargo build --release --quiet
 bin="${GAITDECOMP_BIN:-target/release/gaitdecomp}"
-GAITDECOMP_BENCH_BODIES="$work" cargo test --release --quiet --test service_bench -- --ignored --nocapture >/dev/null
+GAITDECOMP_BENCH_BODIES="$work" cargo test --release --quiet --test service -- --ignored --nocapture bench:: >/dev/null
 body="$(ls "$work"/$pattern.json "$work"/$pattern.multipart 2>/dev/null | head -1 || true)"
 content_type="application/json"
 if [[ "$body" == *.multipart ]]; then
-    # tests/service_bench.rs's multipart_body: a fixed boundary.
+    # tests/service/bench.rs's multipart_body: a fixed boundary.
     content_type="multipart/form-data; boundary=gaitdecomp-bench-boundary-7d1f0c"
 fi
 if [ -z "$body" ]; then
