@@ -7,6 +7,8 @@ use crate::io::external_loads::ExternalLoadsError;
 use crate::io::storage::StorageError;
 use crate::model::ModelError;
 
+pub use crate::pipeline::field::{Field, Hint, Names, Setting};
+
 /// A problem with the inputs of an analysis that is not tied to one file's syntax: a coordinate
 /// missing from the kinematics, grids that do not match, a time outside the data, ...
 #[derive(Debug, Clone, PartialEq)]
@@ -14,9 +16,13 @@ pub struct InputError {
     /// Stable machine-readable kind, e.g. `missing-coordinate`, `time-out-of-range`.
     pub kind: &'static str,
     pub message: String,
-    /// Where: a file, column, JSON pointer or CLI option.
+    /// Where, in the inputs' sources: a file, column or JSON pointer.
     pub location: Option<String>,
-    pub hint: Option<String>,
+    /// Where, among the analysis' options: each surface names it its own way (a CLI flag, a
+    /// JSON field); see [`Names`].
+    pub field: Option<Field>,
+    /// How to fix it; may name options ([`Setting`]), named per surface too.
+    pub hint: Option<Hint>,
 }
 
 impl InputError {
@@ -25,31 +31,49 @@ impl InputError {
             kind,
             message: message.into(),
             location: None,
+            field: None,
             hint: None,
         }
     }
 
+    /// Located in a source (a file, a column, a JSON pointer).
     pub fn at(mut self, location: impl Into<String>) -> Self {
         self.location = Some(location.into());
         self
     }
 
-    pub fn with_hint(mut self, hint: impl Into<String>) -> Self {
+    /// Located at an option of the analysis.
+    pub fn at_field(mut self, field: Field) -> Self {
+        self.field = Some(field);
+        self
+    }
+
+    pub fn with_hint(mut self, hint: impl Into<Hint>) -> Self {
         self.hint = Some(hint.into());
         self
     }
+
+    /// The error as one line, its options named by `names`.
+    pub fn render(&self, names: &dyn Names) -> String {
+        let mut out = String::new();
+        if let Some(l) = &self.location {
+            out += &format!("{l}: ");
+        } else if let Some(field) = self.field {
+            out += &format!("{}: ", names.field(field));
+        }
+        out += &self.message;
+        if let Some(h) = &self.hint {
+            out += &format!(" ({})", h.render(names));
+        }
+        out
+    }
 }
 
+/// The command line's wording (the library's errors print as the CLI writes them; the service
+/// renders them with its own [`Names`]).
 impl fmt::Display for InputError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        if let Some(l) = &self.location {
-            write!(f, "{l}: ")?;
-        }
-        write!(f, "{}", self.message)?;
-        if let Some(h) = &self.hint {
-            write!(f, " ({h})")?;
-        }
-        Ok(())
+        f.write_str(&self.render(&crate::commands::names::CliNames))
     }
 }
 

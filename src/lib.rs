@@ -15,6 +15,7 @@ pub mod fixture;
 pub mod geometry;
 pub mod io;
 pub mod model;
+pub mod pipeline;
 pub mod report;
 pub mod service;
 pub mod signal;

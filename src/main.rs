@@ -6,15 +6,15 @@ use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 
-use gaitdecomp::analysis::events::EndEvent;
 use gaitdecomp::analysis::groups::Side;
 use gaitdecomp::analysis::integration::Integration;
 use gaitdecomp::analysis::{ContactModel, SwitchRule};
-use gaitdecomp::commands::analyze::{self, AnalyzeArgs, Interval};
+use gaitdecomp::commands::analyze::{self, AnalyzeArgs};
 use gaitdecomp::commands::bench::{self, BenchArgs};
 use gaitdecomp::commands::evaluate::{self, EvaluateArgs};
 use gaitdecomp::commands::iaa::{self, IaaArgs};
 use gaitdecomp::commands::static_optimization::{self, StaticOptimizationArgs};
+use gaitdecomp::pipeline::{IaaOptions, Interval, PositionsOptions};
 use gaitdecomp::report::html;
 use gaitdecomp::report::json::{self, Layout};
 use gaitdecomp::trial::angle_units::AngleUnit;
@@ -91,7 +91,7 @@ struct IaaFlags {
     #[arg(long)]
     accelerations: Option<PathBuf>,
     /// When speeds and accelerations are derived from q: low-pass cutoff (Hz) of the zero-lag Butterworth filter on q
-    #[arg(long, default_value_t = 6.0)]
+    #[arg(long, default_value_t = default_filter_hz())]
     filter_hz: f64,
     /// When speeds and accelerations are derived from q: do not filter q
     #[arg(long)]
@@ -106,16 +106,16 @@ struct IaaFlags {
     #[arg(long)]
     external_loads: PathBuf,
     /// Contact model replacing the measured ground reaction
-    #[arg(long, value_enum, default_value_t = Contact::Rolling)]
+    #[arg(long, value_enum, default_value_t = Contact::of(IaaOptions::default().contact))]
     contact: Contact,
     /// Bodies that can contact the ground (default: the bodies the external loads act on)
     #[arg(long, value_delimiter = ',')]
     contact_bodies: Vec<String>,
     /// A foot is constrained while its measured force exceeds this (N)
-    #[arg(long, default_value_t = 10.0)]
+    #[arg(long, default_value_t = IaaOptions::default().force_threshold)]
     force_threshold: f64,
     /// Which measured force the threshold applies to
-    #[arg(long, value_enum, default_value_t = Rule::Norm)]
+    #[arg(long, value_enum, default_value_t = Rule::of(IaaOptions::default().rule))]
     switching_rule: Rule,
     /// First time (s) of the rows analysed
     #[arg(long)]
@@ -136,39 +136,47 @@ struct IaaFlags {
 
 impl IaaFlags {
     fn into_args(self) -> IaaArgs {
+        let estimate_forces =
+            self.forces.as_deref() == Some(std::path::Path::new("static-optimization"));
         IaaArgs {
             model: self.model,
             actuators: self.actuators,
             kinematics: self.kinematics,
             speeds: self.speeds,
             accelerations: self.accelerations,
-            filter_hz: (!self.no_filter).then_some(self.filter_hz),
-            estimate_forces: self.forces.as_deref()
-                == Some(std::path::Path::new("static-optimization")),
-            passive_fiber_force: self.passive_fiber_force,
             forces: self
                 .forces
                 .filter(|p| p.as_path() != std::path::Path::new("static-optimization")),
             external_loads: self.external_loads,
-            contact: match self.contact {
-                Contact::Rolling => ContactModel::Rolling,
-                Contact::Weld => ContactModel::Weld,
-                Contact::Point => ContactModel::Point,
-                Contact::None => ContactModel::None,
+            options: IaaOptions {
+                filter_hz: (!self.no_filter).then_some(self.filter_hz),
+                estimate_forces,
+                passive_fiber_force: self.passive_fiber_force,
+                contact: match self.contact {
+                    Contact::Rolling => ContactModel::Rolling,
+                    Contact::Weld => ContactModel::Weld,
+                    Contact::Point => ContactModel::Point,
+                    Contact::None => ContactModel::None,
+                },
+                contact_bodies: self.contact_bodies,
+                force_threshold: self.force_threshold,
+                rule: match self.switching_rule {
+                    Rule::Norm => SwitchRule::ForceNorm,
+                    Rule::Vertical => SwitchRule::VerticalForce,
+                },
+                from: self.from,
+                to: self.to,
+                times: self.times,
+                joint_moments: self.joint_moments,
+                angles: angle_unit(self.angles),
             },
-            contact_bodies: self.contact_bodies,
-            force_threshold: self.force_threshold,
-            rule: match self.switching_rule {
-                Rule::Norm => SwitchRule::ForceNorm,
-                Rule::Vertical => SwitchRule::VerticalForce,
-            },
-            from: self.from,
-            to: self.to,
-            times: self.times,
-            joint_moments: self.joint_moments,
-            angles: angle_unit(self.angles),
         }
     }
+}
+
+/// The filter cutoff flags default to (the options' default; the filter is on by default).
+fn default_filter_hz() -> f64 {
+    IaaOptions::default().filter_hz.unwrap_or(6.0)
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -185,6 +193,16 @@ enum IntegrationArg {
     Cubic,
 }
 
+impl IntegrationArg {
+    /// The flag's value of a rule (for the default, which the options own).
+    fn of(i: Integration) -> Self {
+        match i {
+            Integration::Trapezoid => IntegrationArg::Trapezoid,
+            Integration::CubicSpline => IntegrationArg::Cubic,
+        }
+    }
+}
+
 #[derive(Clone, Copy, ValueEnum)]
 enum Contact {
     Rolling,
@@ -193,12 +211,32 @@ enum Contact {
     None,
 }
 
+impl Contact {
+    fn of(m: ContactModel) -> Self {
+        match m {
+            ContactModel::Rolling => Contact::Rolling,
+            ContactModel::Weld => Contact::Weld,
+            ContactModel::Point => Contact::Point,
+            ContactModel::None => Contact::None,
+        }
+    }
+}
+
 #[derive(Clone, Copy, ValueEnum)]
 enum Rule {
     /// |F| (OpenSim)
     Norm,
     /// F_y
     Vertical,
+}
+
+impl Rule {
+    fn of(r: SwitchRule) -> Self {
+        match r {
+            SwitchRule::ForceNorm => Rule::Norm,
+            SwitchRule::VerticalForce => Rule::Vertical,
+        }
+    }
 }
 
 fn angle_unit(a: Option<Angles>) -> Option<AngleUnit> {
@@ -290,19 +328,19 @@ enum Command {
         #[arg(long, value_delimiter = ',')]
         events: Vec<String>,
         /// Use every N-th kinematics row of the interval (the last always included)
-        #[arg(long, default_value_t = 1)]
+        #[arg(long, default_value_t = PositionsOptions::default().stride)]
         stride: usize,
         /// Double-integration rule
-        #[arg(long, value_enum, default_value_t = IntegrationArg::Trapezoid)]
+        #[arg(long, value_enum, default_value_t = IntegrationArg::of(PositionsOptions::default().integration))]
         integration: IntegrationArg,
         /// Group definitions (JSON: {"anatomical": {group: [base muscle names]}, "custom": {group: [contributors]}})
         #[arg(long)]
         groups: Option<PathBuf>,
         /// Vertical-force threshold for gait events (N)
-        #[arg(long, default_value_t = 10.0)]
+        #[arg(long, default_value_t = PositionsOptions::default().event_threshold)]
         event_threshold: f64,
         /// Heel strike needs the vertical force to exceed threshold + hysteresis (N)
-        #[arg(long, default_value_t = 0.0)]
+        #[arg(long, default_value_t = PositionsOptions::default().event_hysteresis)]
         event_hysteresis: f64,
         /// Also report induced velocities
         #[arg(long)]
@@ -311,10 +349,10 @@ enum Command {
         #[arg(long)]
         no_time_series: bool,
         /// Worker threads for the frame loop
-        #[arg(long, default_value_t = 1)]
+        #[arg(long, default_value_t = PositionsOptions::default().threads)]
         threads: usize,
         /// Reconstruction residual at t1 above which a coordinate is flagged (deg; m/100 for translations)
-        #[arg(long, default_value_t = 1.0)]
+        #[arg(long, default_value_t = PositionsOptions::default().residual_threshold)]
         residual_threshold: f64,
         /// Also write the HTML gait report (one self-contained file: the five figures, the
         /// reconstruction check, the result embedded) to this path; the JSON still goes to stdout
@@ -340,7 +378,7 @@ enum Command {
         #[arg(long)]
         accelerations: Option<PathBuf>,
         /// When speeds and accelerations are derived from q: low-pass cutoff (Hz) of the zero-lag Butterworth filter on q
-        #[arg(long, default_value_t = 6.0)]
+        #[arg(long, default_value_t = default_filter_hz())]
         filter_hz: f64,
         /// When speeds and accelerations are derived from q: do not filter q
         #[arg(long)]
@@ -424,8 +462,11 @@ fn make_fixture(
 ) -> Result<(serde_json::Value, Vec<String>), gaitdecomp::Error> {
     use gaitdecomp::fixture::{generate, trial_files, SwingSettings, DEFAULT_MODEL};
     let fail = |m: String| gaitdecomp::Error::from(gaitdecomp::InputError::new("fixture", m));
-    let at =
-        |m: String| gaitdecomp::Error::from(gaitdecomp::InputError::new("fixture", m).at("--out"));
+    let at = |m: String| {
+        gaitdecomp::Error::from(
+            gaitdecomp::InputError::new("fixture", m).at_field(gaitdecomp::error::Field::Output),
+        )
+    };
     let trial = generate(DEFAULT_MODEL, &SwingSettings::default()).map_err(fail)?;
     let files = trial_files(&trial);
     let existing: Vec<String> = files
@@ -551,27 +592,8 @@ fn main() -> ExitCode {
             report,
         } => {
             let interval = if !events.is_empty() {
-                match events
-                    .iter()
-                    .map(String::as_str)
-                    .collect::<Vec<_>>()
-                    .as_slice()
-                {
-                    ["toe-off", "peak-knee-flexion"] => Ok(Interval::Events {
-                        end: EndEvent::PeakKneeFlexion,
-                    }),
-                    ["toe-off", "heel-strike"] => Ok(Interval::Events {
-                        end: EndEvent::HeelStrike,
-                    }),
-                    other => Err(gaitdecomp::Error::from(
-                        gaitdecomp::InputError::new(
-                            "bad-option",
-                            format!("unknown event pair {other:?}"),
-                        )
-                        .at("--events")
-                        .with_hint("use toe-off,peak-knee-flexion or toe-off,heel-strike"),
-                    )),
-                }
+                Interval::events(&events.iter().map(String::as_str).collect::<Vec<_>>())
+                    .map_err(gaitdecomp::Error::from)
             } else if !iaa.times.is_empty() {
                 Ok(Interval::Times(iaa.times.clone()))
             } else {
@@ -590,23 +612,25 @@ fn main() -> ExitCode {
             interval.and_then(|interval| {
                 let args = AnalyzeArgs {
                     iaa: iaa.into_args(),
-                    interval,
-                    side: side.map(|s| match s {
-                        SideArg::R => Side::Right,
-                        SideArg::L => Side::Left,
-                    }),
-                    stride,
-                    integration: match integration {
-                        IntegrationArg::Trapezoid => Integration::Trapezoid,
-                        IntegrationArg::Cubic => Integration::CubicSpline,
-                    },
                     groups,
-                    event_threshold,
-                    event_hysteresis,
-                    velocities,
-                    time_series: !no_time_series,
-                    threads,
-                    residual_threshold,
+                    options: PositionsOptions {
+                        interval,
+                        side: side.map(|s| match s {
+                            SideArg::R => Side::Right,
+                            SideArg::L => Side::Left,
+                        }),
+                        stride,
+                        integration: match integration {
+                            IntegrationArg::Trapezoid => Integration::Trapezoid,
+                            IntegrationArg::Cubic => Integration::CubicSpline,
+                        },
+                        event_threshold,
+                        event_hysteresis,
+                        velocities,
+                        time_series: !no_time_series,
+                        threads,
+                        residual_threshold,
+                    },
                 };
                 // the report always has Fig. 1, which draws the reconstruction's series
                 let kept = match (no_time_series, report.is_some()) {

@@ -17,6 +17,7 @@ use gaitdecomp::commands::iaa::IaaArgs;
 use gaitdecomp::io::external_loads::ExternalLoads;
 use gaitdecomp::io::storage::Storage;
 use gaitdecomp::model::parse_osim;
+use gaitdecomp::pipeline::PositionsOptions;
 use gaitdecomp::trial::actuator_forces::ActuatorForces;
 
 /// `evaluate` on a model text and a kinematics text, in a scratch folder.
@@ -358,17 +359,19 @@ fn trial_args(
     };
     AnalyzeArgs {
         iaa,
-        interval,
-        side: Some(side),
-        stride: 1,
-        integration: Integration::Trapezoid,
         groups: None,
-        event_threshold: 10.0,
-        event_hysteresis: 0.0,
-        velocities: false,
-        time_series: false,
-        threads: 2,
-        residual_threshold: 1.0,
+        options: PositionsOptions {
+            interval,
+            side: Some(side),
+            stride: 1,
+            integration: Integration::Trapezoid,
+            event_threshold: 10.0,
+            event_hysteresis: 0.0,
+            velocities: false,
+            time_series: false,
+            threads: 2,
+            residual_threshold: 1.0,
+        },
     }
 }
 
@@ -451,8 +454,8 @@ fn passed_reconstruction_check_and_window_cut_back_and_loaded_swing_foot() {
     assert!(document["reconstruction_check"]["valid"].is_boolean());
     // A window beyond the data is cut back: said in warnings, not only in a note.
     let mut args = args;
-    args.side = Some(Side::Left);
-    args.interval = Interval::Explicit {
+    args.options.side = Some(Side::Left);
+    args.options.interval = Interval::Explicit {
         from: Some(0.9),
         to: Some(1.5),
     };

@@ -9,6 +9,7 @@ use gaitdecomp::analysis::ContactModel;
 use gaitdecomp::commands::analyze::{run, AnalyzeArgs, Interval};
 use gaitdecomp::commands::iaa::IaaArgs;
 use gaitdecomp::fixture::{generate, trial_files, SwingSettings, DEFAULT_MODEL};
+use gaitdecomp::pipeline::{IaaOptions, PositionsOptions};
 
 fn dir() -> PathBuf {
     PathBuf::from(concat!(
@@ -46,26 +47,30 @@ fn fixture_args() -> AnalyzeArgs {
         accelerations: Some(d.join("swing_Kinematics_dudt.sto")),
         forces: Some(d.join("swing_Actuation_force.sto")),
         external_loads: d.join("swing_grf.xml"),
-        contact: ContactModel::Weld,
-        contact_bodies: vec!["calcn_l".into()],
-        ..IaaArgs::default()
+        options: IaaOptions {
+            contact: ContactModel::Weld,
+            contact_bodies: vec!["calcn_l".into()],
+            ..IaaOptions::default()
+        },
     };
     AnalyzeArgs {
         iaa,
-        interval: Interval::Explicit {
-            from: None,
-            to: None,
-        },
-        side: Some(Side::Right),
-        stride: 1,
-        integration: Integration::CubicSpline,
         groups: None,
-        event_threshold: 10.0,
-        event_hysteresis: 0.0,
-        velocities: false,
-        time_series: true,
-        threads: 2,
-        residual_threshold: 1.0,
+        options: PositionsOptions {
+            interval: Interval::Explicit {
+                from: None,
+                to: None,
+            },
+            side: Some(Side::Right),
+            stride: 1,
+            integration: Integration::CubicSpline,
+            event_threshold: 10.0,
+            event_hysteresis: 0.0,
+            velocities: false,
+            time_series: true,
+            threads: 2,
+            residual_threshold: 1.0,
+        },
     }
 }
 
@@ -151,7 +156,7 @@ fn fixture_request_through_the_service_matches_the_files() {
     let g = &doc["grouped_at_t1"]["knee_angle_r"];
     // the files through the CLI path, same interval
     let mut args = fixture_args();
-    args.interval = Interval::Explicit {
+    args.options.interval = Interval::Explicit {
         from: Some(0.0),
         to: Some(req["interval"]["to_s"].as_f64().unwrap()),
     };

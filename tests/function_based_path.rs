@@ -16,6 +16,7 @@ use gaitdecomp::dynamics::{update_positions, update_velocities, Data};
 use gaitdecomp::geometry::{path_geometry, CouplingVectors, PathScratch};
 use gaitdecomp::model::multivariate::MultivariatePolynomial;
 use gaitdecomp::model::{parse_osim, Model, ModelErrorKind};
+use gaitdecomp::pipeline::IaaOptions;
 use serde_json::Value;
 
 const TOLERANCE: f64 = 1e-12;
@@ -423,7 +424,10 @@ fn moco_walk_runs_through_iaa() {
         accelerations: Some(d.join("rajagopal2016_walk_Kinematics_dudt.sto")),
         forces: Some(d.join("rajagopal2016_walk_Actuation_force.sto")),
         external_loads: d.join("grf_walk.xml"),
-        times: vec![0.9, 1.2],
+        options: IaaOptions {
+            times: vec![0.9, 1.2],
+            ..IaaOptions::default()
+        },
         ..IaaArgs::default()
     };
     let result = run(&args, 1);

@@ -7,6 +7,7 @@ mod common;
 
 use gaitdecomp::analysis::{ContactModel, ContactSettings, IaaFrameInput, IaaSolver, SwitchRule};
 use gaitdecomp::model::{parse_osim, Model};
+use gaitdecomp::pipeline::IaaOptions;
 use gaitdecomp::trial::AppliedLoad;
 use nalgebra::Vector3;
 
@@ -292,8 +293,10 @@ fn newtons_law_holds_for_every_contributor_on_gait2354() {
         accelerations: Some(d.join("subject01_walk1_Kinematics_dudt.sto")),
         forces: Some(d.join("subject01_walk1_Actuation_force.sto")),
         external_loads: d.join("subject01_walk1_grf.xml"),
-        times: vec![0.83, 0.9, 1.05, 1.19],
-        ..IaaArgs::default()
+        options: IaaOptions {
+            times: vec![0.83, 0.9, 1.05, 1.19],
+            ..IaaOptions::default()
+        },
     };
     let problem = read_problem(&a).unwrap();
     let out = run_problem(&problem).unwrap();
@@ -372,7 +375,10 @@ fn newtons_law_holds_for_every_contributor_on_rajagopal2016() {
         accelerations: Some(d.join("rajagopal2016_walk_Kinematics_dudt.sto")),
         forces: Some(d.join("rajagopal2016_walk_Actuation_force.sto")),
         external_loads: d.join("grf_walk.xml"),
-        times: vec![0.99, 1.02, 1.08, 1.16],
+        options: IaaOptions {
+            times: vec![0.99, 1.02, 1.08, 1.16],
+            ..IaaOptions::default()
+        },
         ..IaaArgs::default()
     };
     let problem = read_problem(&a).unwrap();

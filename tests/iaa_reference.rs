@@ -7,6 +7,7 @@ use std::path::Path;
 
 use gaitdecomp::analysis::ContactModel;
 use gaitdecomp::commands::iaa::{run, IaaArgs};
+use gaitdecomp::pipeline::IaaOptions;
 use serde_json::Value;
 
 /// The document as a `Value`, to index by name.
@@ -67,9 +68,11 @@ fn args(shared: &Path, t: &Trial, joint_moments: bool, times: Vec<f64>) -> IaaAr
         accelerations: Some(d.join(format!("{}_Kinematics_dudt.sto", t.prefix))),
         forces: (!joint_moments).then(|| d.join(format!("{}_Actuation_force.sto", t.prefix))),
         external_loads: d.join(t.grf),
-        times,
-        joint_moments,
-        ..IaaArgs::default()
+        options: IaaOptions {
+            times,
+            joint_moments,
+            ..IaaOptions::default()
+        },
     }
 }
 
@@ -316,7 +319,7 @@ fn without_contact_the_total_is_forward_dynamics_with_the_measured_loads() {
         return;
     };
     let mut a = args(&shared, &GAIT2354, false, vec![0.83, 0.9, 1.0, 1.19]);
-    a.contact = ContactModel::None;
+    a.options.contact = ContactModel::None;
     let problem = read_problem(&a).unwrap();
     let out = run_problem(&problem).unwrap();
     assert_eq!(out.contributors.last().unwrap(), "external_loads");

@@ -14,6 +14,7 @@ use gaitdecomp::geometry::{path_geometry, PathScratch};
 use gaitdecomp::io::external_loads::ExternalLoads;
 use gaitdecomp::io::storage::Storage;
 use gaitdecomp::model::{parse_osim, Model};
+use gaitdecomp::pipeline::{IaaOptions, PositionsOptions};
 use gaitdecomp::trial::angle_units::AngleUnit;
 use serde_json::Value;
 
@@ -36,23 +37,27 @@ fn sim_args(shared: &std::path::Path, rule: Integration) -> AnalyzeArgs {
             accelerations: Some(s.join("sim_Kinematics_dudt.sto")),
             forces: Some(s.join("sim_Actuation_force.sto")),
             external_loads: s.join("subject01_walk1_grf.xml"),
-            contact: ContactModel::None,
-            ..IaaArgs::default()
+            options: IaaOptions {
+                contact: ContactModel::None,
+                ..IaaOptions::default()
+            },
         },
-        interval: Interval::Explicit {
-            from: Some(0.83),
-            to: Some(0.905),
-        },
-        side: Some(gaitdecomp::analysis::groups::Side::Left),
-        stride: 1,
-        integration: rule,
         groups: None,
-        event_threshold: 10.0,
-        event_hysteresis: 0.0,
-        velocities: false,
-        time_series: true,
-        threads: 1,
-        residual_threshold: 1.0,
+        options: PositionsOptions {
+            interval: Interval::Explicit {
+                from: Some(0.83),
+                to: Some(0.905),
+            },
+            side: Some(gaitdecomp::analysis::groups::Side::Left),
+            stride: 1,
+            integration: rule,
+            event_threshold: 10.0,
+            event_hysteresis: 0.0,
+            velocities: false,
+            time_series: true,
+            threads: 1,
+            residual_threshold: 1.0,
+        },
     }
 }
 
@@ -271,31 +276,42 @@ fn analyse(m: &Model, samples: &[Sample], on: [f64; 3], rule: Integration) -> Va
     )
     .unwrap();
     let opts = IaaArgs {
-        contact: ContactModel::None,
-        angles: Some(AngleUnit::Radians),
+        options: IaaOptions {
+            contact: ContactModel::None,
+            angles: Some(AngleUnit::Radians),
+            ..IaaOptions::default()
+        },
         ..IaaArgs::default()
     };
-    let inputs = TrialInputs::new(m.clone(), q, u, a, loads, &opts).unwrap();
+    let inputs = TrialInputs::new(m.clone(), q, u, a, loads, &opts.options).unwrap();
     let args = AnalyzeArgs {
         iaa: opts,
-        interval: Interval::Explicit {
-            from: None,
-            to: None,
-        },
-        side: None,
-        stride: 1,
-        integration: rule,
         groups: None,
-        event_threshold: 10.0,
-        event_hysteresis: 0.0,
-        velocities: true,
-        time_series: true,
-        threads: 1,
-        residual_threshold: 1.0,
+        options: PositionsOptions {
+            interval: Interval::Explicit {
+                from: None,
+                to: None,
+            },
+            side: None,
+            stride: 1,
+            integration: rule,
+            event_threshold: 10.0,
+            event_hysteresis: 0.0,
+            velocities: true,
+            time_series: true,
+            threads: 1,
+            residual_threshold: 1.0,
+        },
     };
-    analyze(&inputs, Some(&fs), &GroupOverrides::default(), &args)
-        .unwrap()
-        .document_value()
+    analyze(
+        &inputs,
+        Some(&fs),
+        &GroupOverrides::default(),
+        &args.iaa.options,
+        &args.options,
+    )
+    .unwrap()
+    .document_value()
 }
 
 #[test]

@@ -11,6 +11,7 @@ use gaitdecomp::analysis::groups::Side;
 use gaitdecomp::analysis::integration::Integration;
 use gaitdecomp::commands::analyze::{run, AnalyzeArgs, Interval};
 use gaitdecomp::commands::iaa::IaaArgs;
+use gaitdecomp::pipeline::PositionsOptions;
 use serde_json::Value;
 
 struct Trial {
@@ -43,19 +44,21 @@ fn analyze_with_summary(shared: &Path, t: &Trial) -> (Value, String) {
     };
     let args = AnalyzeArgs {
         iaa,
-        interval: Interval::Events {
-            end: EndEvent::PeakKneeFlexion,
-        },
-        side: Some(t.side),
-        stride: t.stride,
-        integration: Integration::Trapezoid,
         groups: None,
-        event_threshold: 10.0,
-        event_hysteresis: 0.0,
-        velocities: false,
-        time_series: true,
-        threads: 2,
-        residual_threshold: 1.0,
+        options: PositionsOptions {
+            interval: Interval::Events {
+                end: EndEvent::PeakKneeFlexion,
+            },
+            side: Some(t.side),
+            stride: t.stride,
+            integration: Integration::Trapezoid,
+            event_threshold: 10.0,
+            event_hysteresis: 0.0,
+            velocities: false,
+            time_series: true,
+            threads: 2,
+            residual_threshold: 1.0,
+        },
     };
     let out = run(&args).unwrap();
     (out.document_value(), out.summary)

@@ -8,6 +8,7 @@ use gaitdecomp::analysis::groups::Side;
 use gaitdecomp::analysis::integration::Integration;
 use gaitdecomp::commands::analyze::{run, AnalyzeArgs, Interval};
 use gaitdecomp::commands::iaa::IaaArgs;
+use gaitdecomp::pipeline::{IaaOptions, PositionsOptions};
 
 #[test]
 fn ik_motion_file_is_filtered_differentiated_and_decomposed() {
@@ -20,22 +21,27 @@ fn ik_motion_file_is_filtered_differentiated_and_decomposed() {
             model: shared.join("opensim/models/gait2354_subject01.osim"),
             kinematics: t.join("subject01_walk1_ik.mot"),
             external_loads: t.join("subject01_walk1_grf.xml"),
-            filter_hz: Some(6.0),
+            options: IaaOptions {
+                filter_hz: Some(6.0),
+                ..IaaOptions::default()
+            },
             ..IaaArgs::default()
         },
-        interval: Interval::Events {
-            end: EndEvent::PeakKneeFlexion,
-        },
-        side: Some(Side::Left),
-        stride: 1,
-        integration: Integration::CubicSpline,
         groups: None,
-        event_threshold: 10.0,
-        event_hysteresis: 0.0,
-        velocities: false,
-        time_series: true,
-        threads: 1,
-        residual_threshold: 1.0,
+        options: PositionsOptions {
+            interval: Interval::Events {
+                end: EndEvent::PeakKneeFlexion,
+            },
+            side: Some(Side::Left),
+            stride: 1,
+            integration: Integration::CubicSpline,
+            event_threshold: 10.0,
+            event_hysteresis: 0.0,
+            velocities: false,
+            time_series: true,
+            threads: 1,
+            residual_threshold: 1.0,
+        },
     };
     let doc = run(&args).unwrap().document_value();
     let processing = doc["processing"]["kinematics"].as_str().unwrap();

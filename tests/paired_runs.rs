@@ -16,6 +16,7 @@ use gaitdecomp::commands::iaa::{
     run_problems_parallel, select_rows, IaaArgs, IaaRun,
 };
 use gaitdecomp::io::storage::Storage;
+use gaitdecomp::pipeline::IaaOptions;
 
 fn bits(run: &IaaRun) -> Vec<u64> {
     let mut out = Vec::new();
@@ -70,8 +71,11 @@ fn paired_runs_equal_the_runs_alone_bit_for_bit() {
         speeds: Some(d.join("swing_Kinematics_u.sto")),
         accelerations: Some(d.join("swing_Kinematics_dudt.sto")),
         external_loads: d.join("swing_grf.xml"),
-        contact: ContactModel::Weld,
-        contact_bodies: vec!["calcn_l".into()],
+        options: IaaOptions {
+            contact: ContactModel::Weld,
+            contact_bodies: vec!["calcn_l".into()],
+            ..IaaOptions::default()
+        },
         ..IaaArgs::default()
     };
     let n = check(&fixture, &d.join("swing_Actuation_force.sto"), 0.0, 0.2);

@@ -406,7 +406,7 @@ fn refusals_name_the_muscle_and_the_property() {
         "{}",
         e.message
     );
-    assert!(e.hint.unwrap().contains("--forces"));
+    assert!(e.hint.unwrap().to_string().contains("--forces"));
 
     let bad = text.replacen(
         "<max_eccentric_velocity_force_multiplier>1.6</max_eccentric_velocity_force_multiplier>",

@@ -14,14 +14,18 @@ use gaitdecomp::analysis::groups::Side;
 use gaitdecomp::analysis::ContactModel;
 use gaitdecomp::commands::analyze::{run, AnalyzeArgs, Interval};
 use gaitdecomp::commands::iaa::IaaArgs;
+use gaitdecomp::pipeline::{IaaOptions, PositionsOptions};
 use serde_json::Value;
 
 fn analyze_args(iaa: IaaArgs, interval: Interval, side: Side) -> AnalyzeArgs {
     AnalyzeArgs {
         iaa,
-        interval,
-        side: Some(side),
-        threads: 2,
+        options: PositionsOptions {
+            interval,
+            side: Some(side),
+            threads: 2,
+            ..PositionsOptions::default()
+        },
         ..AnalyzeArgs::default()
     }
 }
@@ -60,8 +64,11 @@ fn write_forces(block: &Value, path: &Path) {
 fn both(iaa: IaaArgs, interval: Interval, side: Side, scratch: &Path) -> (Value, Value) {
     let estimated = run(&analyze_args(
         IaaArgs {
-            estimate_forces: true,
             forces: None,
+            options: IaaOptions {
+                estimate_forces: true,
+                ..IaaOptions::default()
+            },
             ..iaa.clone()
         },
         interval.clone(),
@@ -84,8 +91,11 @@ fn both(iaa: IaaArgs, interval: Interval, side: Side, scratch: &Path) -> (Value,
     write_forces(block, &file);
     let given = run(&analyze_args(
         IaaArgs {
-            estimate_forces: false,
             forces: Some(file),
+            options: IaaOptions {
+                estimate_forces: false,
+                ..IaaOptions::default()
+            },
             ..iaa
         },
         interval,
@@ -150,8 +160,11 @@ fn built_in_fixture_decomposition_with_estimated_forces_equals_it_with_them_from
         speeds: Some(d.join("swing_Kinematics_u.sto")),
         accelerations: Some(d.join("swing_Kinematics_dudt.sto")),
         external_loads: d.join("swing_grf.xml"),
-        contact: ContactModel::Weld,
-        contact_bodies: vec!["calcn_l".into()],
+        options: IaaOptions {
+            contact: ContactModel::Weld,
+            contact_bodies: vec!["calcn_l".into()],
+            ..IaaOptions::default()
+        },
         ..IaaArgs::default()
     };
     let scratch = Scratch::new("so_forces_fixture");
@@ -206,7 +219,10 @@ fn infeasible_static_optimization_is_refused_with_the_coordinates_named() {
         speeds: Some(t.join("subject01_walk1_Kinematics_u.sto")),
         accelerations: Some(t.join("subject01_walk1_Kinematics_dudt.sto")),
         external_loads: t.join("subject01_walk1_grf.xml"),
-        estimate_forces: true,
+        options: IaaOptions {
+            estimate_forces: true,
+            ..IaaOptions::default()
+        },
         ..IaaArgs::default()
     };
     let args = analyze_args(

@@ -33,6 +33,7 @@ use gaitdecomp::commands::analyze::{run as analyze, AnalyzeArgs, Interval};
 use gaitdecomp::commands::iaa::IaaArgs;
 use gaitdecomp::commands::static_optimization::{run, StaticOptimizationArgs};
 use gaitdecomp::model::{Force, Model};
+use gaitdecomp::pipeline::{IaaOptions, PositionsOptions};
 use serde_json::Value;
 
 fn data(file: &str) -> PathBuf {
@@ -390,19 +391,24 @@ fn fixture_analysis(estimate: bool, passive: bool) -> AnalyzeArgs {
             speeds: Some(d.join("swing_Kinematics_u.sto")),
             accelerations: Some(d.join("swing_Kinematics_dudt.sto")),
             external_loads: d.join("swing_grf.xml"),
-            contact: ContactModel::Weld,
-            contact_bodies: vec!["calcn_l".into()],
-            estimate_forces: estimate,
-            passive_fiber_force: passive,
             forces: (!estimate).then(|| d.join("swing_Actuation_force.sto")),
-            ..IaaArgs::default()
+            options: IaaOptions {
+                contact: ContactModel::Weld,
+                contact_bodies: vec!["calcn_l".into()],
+                estimate_forces: estimate,
+                passive_fiber_force: passive,
+                ..IaaOptions::default()
+            },
         },
-        interval: Interval::Explicit {
-            from: Some(0.0),
-            to: Some(0.05),
+        options: PositionsOptions {
+            interval: Interval::Explicit {
+                from: Some(0.0),
+                to: Some(0.05),
+            },
+            side: Some(Side::Right),
+            threads: 2,
+            ..PositionsOptions::default()
         },
-        side: Some(Side::Right),
-        threads: 2,
         ..AnalyzeArgs::default()
     }
 }

@@ -352,7 +352,7 @@ fn angle_units_of_the_cmc_files() {
         );
         // Declaring radians is refused with the column that proves degrees.
         let e = resolve_angle_unit(&q, &rot, Some(AngleUnit::Radians)).unwrap_err();
-        assert!(e.hint.unwrap().contains("--angles deg"));
+        assert!(e.hint.unwrap().to_string().contains("--angles deg"));
         // Mixing units is caught: udot in rad/s² against u in deg/s.
         let mut udot_rad = udot.clone();
         udot_rad.convert_to_radians(&rot);
@@ -406,8 +406,9 @@ fn simm_ik_file() {
     assert!(!e.to_string().contains("rename_duplicate_labels"), "{e}");
     assert!(!e
         .hint
-        .as_deref()
-        .unwrap_or("")
+        .as_ref()
+        .map(|h| h.to_string())
+        .unwrap_or_default()
         .contains("rename_duplicate_labels"));
     let options = ParseOptions {
         rename_duplicate_labels: true,

@@ -12,11 +12,12 @@ use nalgebra::{DMatrix, Matrix3xX, Vector3};
 
 use crate::analysis::contact::{constraint_row, Equation};
 use crate::analysis::iaa::FootContact;
+use crate::analysis::ContactModel;
 use crate::dynamics::dense::{axpy, dot};
 use crate::dynamics::spatial::{angular, linear, Motion};
 use crate::dynamics::spd::spd_inverse;
 use crate::dynamics::Data;
-use crate::error::InputError;
+use crate::error::{Hint, InputError, Setting};
 use crate::model::constraint::CouplerRow;
 
 /// Multipliers of rows with a Jacobian norm below this (relative to the largest) are redundant
@@ -195,7 +196,7 @@ impl ConstraintSystem {
                 "singular-contact-constraint",
                 format!("at t = {time} s the contact constraints are linearly dependent ({}): the ground reaction cannot be decomposed", which.join(", ")),
             )
-            .with_hint("use fewer constraint equations (e.g. --contact rolling or point instead of weld), or check that the contact bodies can move"));
+            .with_hint(Hint::new().text("use fewer constraint equations (e.g. ").setting(Setting::Contact(ContactModel::Rolling)).text(" or ").setting(Setting::Contact(ContactModel::Point)).text(" instead of weld), or check that the contact bodies can move")));
         }
         Ok(())
     }

@@ -3,7 +3,7 @@
 //! (in the model's own sign of knee flexion: see [`crate::analysis::conventions`]).
 
 use crate::analysis::conventions::FlexionSign;
-use crate::error::InputError;
+use crate::error::{Field, Hint, InputError};
 
 /// A foot's contact transitions found in a vertical-force series.
 #[derive(Debug, Clone, PartialEq)]
@@ -76,7 +76,7 @@ pub fn find_swing(
     let (k0, k1) = (kin_time[0], kin_time[kin_time.len() - 1]);
     if events.toe_off.is_empty() {
         return Err(InputError::new("event-not-found", format!("no toe-off of the {side} foot in the ground reaction data: its vertical force never falls to the threshold after stance"))
-            .with_hint("check which ExternalForce is applied to that foot, or give the interval with --from/--to"));
+            .with_hint(Hint::new().text("check which ExternalForce is applied to that foot, or give the interval with ").field(Field::Interval)));
     }
     let mut notes = Vec::new();
     for &to in &events.toe_off {
@@ -116,7 +116,7 @@ pub fn find_swing(
             EndEvent::HeelStrike => last_row,
             EndEvent::PeakKneeFlexion => {
                 let (q, flexion) = knee.ok_or_else(|| {
-                    InputError::new("unknown-coordinate", format!("peak knee flexion needs the coordinate knee_angle_{side}, which the model lacks")).with_hint("end the interval at heel-strike or give --from/--to")
+                    InputError::new("unknown-coordinate", format!("peak knee flexion needs the coordinate knee_angle_{side}, which the model lacks")).with_hint(Hint::new().text("end the interval at heel-strike or give ").field(Field::Interval))
                 })?;
                 let best = peak_flexion_row(q, start_row, last_row, flexion);
                 if best == start_row {
@@ -139,7 +139,7 @@ pub fn find_swing(
         "event-not-found",
         format!("no swing of the {side} foot overlaps the kinematics [{k0}, {k1}] s (toe-offs at {:?} s, heel strikes at {:?} s)", events.toe_off, events.heel_strike),
     )
-    .with_hint("analyse the other side or give the interval with --from/--to"))
+    .with_hint(Hint::new().text("analyse the other side or give the interval with ").field(Field::Interval)))
 }
 
 /// The first row of `first..=last` where `q` is furthest in flexion (by `flexion`'s sign).

@@ -4,6 +4,7 @@ pub mod analyze;
 pub mod bench;
 pub mod evaluate;
 pub mod iaa;
+pub mod names;
 pub mod static_optimization;
 
 use crate::error::Error;

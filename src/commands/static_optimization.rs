@@ -9,9 +9,9 @@ use serde_json::{json, Map, Value};
 
 use crate::analysis::static_optimization::{Bound, SoFrame, StaticOptimizer};
 use crate::commands::evaluate::load_model;
-use crate::commands::iaa::{read_inputs, select_rows, IaaArgs, TrialInputs};
+use crate::commands::iaa::{read_inputs, select_rows, IaaArgs, IaaOptions, TrialInputs};
 use crate::dynamics::{self, Data};
-use crate::error::{Error, InputError};
+use crate::error::{Error, Field, InputError};
 use crate::io::external_loads::ExternalLoads;
 use crate::io::storage::Storage;
 use crate::model::{Force, Model};
@@ -68,9 +68,12 @@ pub fn read(args: &StaticOptimizationArgs) -> Result<TrialInputs, Error> {
         kinematics: args.kinematics.clone(),
         speeds: args.speeds.clone(),
         accelerations: args.accelerations.clone(),
-        filter_hz: args.filter_hz,
         external_loads: args.external_loads.clone(),
-        angles: args.angles,
+        options: IaaOptions {
+            filter_hz: args.filter_hz,
+            angles: args.angles,
+            ..IaaOptions::default()
+        },
         ..IaaArgs::default()
     };
     match (&args.speeds, &args.accelerations) {
@@ -78,13 +81,13 @@ pub fn read(args: &StaticOptimizationArgs) -> Result<TrialInputs, Error> {
             let model = load_model(&args.model, args.actuators.as_deref())?;
             let q = Storage::read(&args.kinematics)?;
             let external = ExternalLoads::read(&args.external_loads)?;
-            TrialInputs::from_speeds(model, q, Storage::read(u)?, external, &iaa)
+            TrialInputs::from_speeds(model, q, Storage::read(u)?, external, &iaa.options)
         }
         (None, Some(_)) => Err(InputError::new(
             "missing-input",
             "accelerations were given without speeds",
         )
-        .at("--speeds")
+        .at_field(Field::Speeds)
         .with_hint("give the speeds too (u̇ is then used as given), or only the speeds (u̇ from their spline, as OpenSim), or neither (both derived from q)")
         .into()),
         _ => read_inputs(&iaa),
@@ -168,7 +171,7 @@ pub fn solve_rows_with_options(
         .expect("static optimization inputs have u̇");
     let mut optimizer = StaticOptimizer::new(&inputs.model)?
         .with_activation_exponent(p)
-        .map_err(|e| e.at("--activation-exponent"))?
+        .map_err(|e| e.at_field(Field::ActivationExponent))?
         .with_passive_fiber_force(passive)?;
     let mut poses = Data::new(&inputs.model);
     let (mut applied, mut norms) = (Vec::new(), Vec::new());
@@ -235,7 +238,12 @@ pub fn estimated_forces_with(
             format!("static optimization cannot meet the equations of motion at t = {t} s: {why}"),
         )
         .at(format!("kinematics row {} (t = {t} s)", bad.row))
-        .with_hint("add the trial's reserve and residual actuators (--actuators, e.g. the CMC actuator file), or give the forces")
+        .with_hint(
+            crate::error::Hint::new()
+                .text("add the trial's reserve and residual actuators (")
+                .field(Field::Actuators)
+                .text(", e.g. the CMC actuator file), or give the forces"),
+        )
         .into());
     }
     let names: Vec<String> = actuators
@@ -558,7 +566,7 @@ fn write_sto(run: &StaticOptimizationRun, dir: &std::path::Path, trial: &str) ->
                 "cannot-write",
                 format!("cannot create {}: {e}", dir.display()),
             )
-            .at("--sto"),
+            .at_field(Field::StoFolder),
         )
     })?;
     let m = &run.inputs.model;
@@ -596,7 +604,7 @@ fn write_sto(run: &StaticOptimizationRun, dir: &std::path::Path, trial: &str) ->
                     "cannot-write",
                     format!("cannot write {}: {e}", path.display()),
                 )
-                .at("--sto"),
+                .at_field(Field::StoFolder),
             )
         })?;
     }

@@ -327,8 +327,8 @@ fn parse_document(text: &str, source: &str) -> Result<ParsedXml, ExternalLoadsEr
                 .to_string(),
         )
         .hinted(
-            "--external-loads (the service's external_loads) takes the ExternalLoads .xml that \
-             names this file in its <datafile> and says which columns act on which body",
+            "the external loads are the ExternalLoads .xml that names this file in its \
+             <datafile> and says which columns act on which body",
         ));
     }
     let doc = roxmltree::Document::parse(text).map_err(|e| {
@@ -664,7 +664,7 @@ impl ExternalLoads {
             line: None,
             element: None,
             message: e.message,
-            hint: e.hint,
+            hint: e.hint.map(|h| h.to_string()),
         })?;
         let parsed = parse_document(&text, &source)?;
         let Some(datafile) = parsed.datafile else {
@@ -681,10 +681,13 @@ impl ExternalLoads {
             _ => PathBuf::from(&datafile),
         };
         let data_text = read_text(&path).map_err(|mut e| {
-            e.hint = Some(format!(
-                "<datafile> '{datafile}' in {source}; relative paths are resolved against the \
-                 XML's folder"
-            ));
+            e.hint = Some(
+                format!(
+                    "<datafile> '{datafile}' in {source}; relative paths are resolved against \
+                     the XML's folder"
+                )
+                .into(),
+            );
             ExternalLoadsError::Data(e)
         })?;
         let data = Storage::parse(&data_text, &path.display().to_string())?;
@@ -1074,7 +1077,12 @@ mod tests {
         };
         assert!(se.source.ends_with("grf.mot"));
         assert!(se.message.contains("cannot read"));
-        assert!(se.hint.as_deref().unwrap().contains("XML's folder"));
+        assert!(se
+            .hint
+            .as_ref()
+            .unwrap()
+            .to_string()
+            .contains("XML's folder"));
         std::fs::write(dir.join("grf.mot"), GRF).unwrap();
         let loads = ExternalLoads::read(&xml).unwrap();
         assert_eq!(

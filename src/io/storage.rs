@@ -41,6 +41,7 @@
 //! `indegrees=yes`; honouring it is never worse, and the angle unit is checked against the data
 //! anyway by [`resolve_angle_unit`](crate::trial::angle_units::resolve_angle_unit)).
 
+use crate::error::Hint;
 use std::collections::HashMap;
 use std::fmt;
 use std::path::Path;
@@ -60,8 +61,8 @@ pub struct StorageError {
     pub column: Option<String>,
     /// What is wrong, in one sentence.
     pub message: String,
-    /// How to fix it, if there is something to say.
-    pub hint: Option<String>,
+    /// How to fix it, if there is something to say (may name options: rendered per surface).
+    pub hint: Option<Hint>,
 }
 
 impl StorageError {
@@ -89,7 +90,7 @@ impl StorageError {
     }
 
     /// The same error, with a hint on how to fix it.
-    pub fn with_hint(mut self, hint: impl Into<String>) -> StorageError {
+    pub fn with_hint(mut self, hint: impl Into<Hint>) -> StorageError {
         self.hint = Some(hint.into());
         self
     }
@@ -261,7 +262,7 @@ fn parse_value(token: &str, source: &str, line: usize, label: &str) -> Result<f6
             let mut err = StorageError::new(source, format!("not a number: '{token}'"))
                 .at_line(line)
                 .in_column(label);
-            err.hint = number_hint(token);
+            err.hint = number_hint(token).map(Hint::from);
             Err(err)
         }
     }
@@ -450,14 +451,14 @@ impl Storage {
 
         let Some(end_header) = end_header else {
             let mut e = err("no 'endheader' line: the header never ends".to_string());
-            e.hint = Some(match label_like_line {
+            e.hint = Some(Hint::from(match label_like_line {
                 Some(l) => format!(
                     "line {l} looks like the column labels; put a line 'endheader' before it"
                 ),
                 None => "an OpenSim storage file has header lines, then a line 'endheader', \
                          then the column labels (time first) and the data rows"
                     .to_string(),
-            });
+            }));
             return Err(e);
         };
         let in_degrees = in_degrees_key.or(in_degrees_sentence);
@@ -484,12 +485,12 @@ impl Storage {
                 .at_line(label_line)
                 .in_column(first.clone());
             e.hint = if first.parse::<f64>().is_ok() {
-                Some("this looks like a data row: the column-label line is missing".to_string())
+                Some("this looks like a data row: the column-label line is missing".into())
             } else {
                 all_labels
                     .iter()
                     .position(|l| l.eq_ignore_ascii_case("time"))
-                    .map(|k| format!("'time' is column {}; move it first", k + 1))
+                    .map(|k| format!("'time' is column {}; move it first", k + 1).into())
             };
             return Err(e);
         }
@@ -549,7 +550,7 @@ impl Storage {
                 };
                 e.line = Some(lineno);
                 if fields.len() < n_fields {
-                    e.hint = Some("the row ends before this column".to_string());
+                    e.hint = Some("the row ends before this column".into());
                 }
                 return Err(e);
             }
@@ -931,7 +932,7 @@ mod tests {
         let e = parse_err("name\nversion=1\ntime\tx\n0\t1\n");
         assert!(e.message.contains("endheader"));
         assert_eq!(e.line, None);
-        assert!(e.hint.unwrap().contains("line 3"));
+        assert!(e.hint.unwrap().to_string().contains("line 3"));
     }
 
     #[test]
@@ -949,9 +950,13 @@ mod tests {
         assert_eq!(e.line, Some(3));
         assert_eq!(e.column.as_deref(), Some("x"));
         assert!(e.message.contains("'time'"));
-        assert!(e.hint.unwrap().contains("column 2"));
+        assert!(e.hint.unwrap().to_string().contains("column 2"));
         let e = parse_err("n\nendheader\n0.1\t2\n");
-        assert!(e.hint.unwrap().contains("label line is missing"));
+        assert!(e
+            .hint
+            .unwrap()
+            .to_string()
+            .contains("label line is missing"));
     }
 
     #[test]
@@ -967,7 +972,7 @@ mod tests {
         assert_eq!(e.column.as_deref(), Some("f"));
         assert!(e.message.contains("columns 2, 4, 5"), "{e}");
         assert!(!e.to_string().contains("ParseOptions"), "{e}");
-        assert!(e.hint.unwrap().contains("rename or delete"));
+        assert!(e.hint.unwrap().to_string().contains("rename or delete"));
         let w = s.unused_duplicates_warning(|l| l == "g").unwrap();
         assert!(w.contains("'f' (columns 2, 4, 5)"), "{w}");
         assert!(s.unused_duplicates_warning(|l| l == "f").is_none());
@@ -1000,7 +1005,7 @@ mod tests {
         assert_eq!((e.line, e.column.as_deref()), (Some(4), Some("b")));
         assert!(e.message.contains("not a number: 'abc'"));
         let e = parse_err("n\nendheader\ntime\ta\n0\t1,5\n");
-        assert!(e.hint.unwrap().contains("decimal separator"));
+        assert!(e.hint.unwrap().to_string().contains("decimal separator"));
         let e = parse_err("n\nendheader\ntime\ta\n0\tNaN\n");
         assert_eq!(e.column.as_deref(), Some("a"));
         assert!(e.message.contains("NaN"));
@@ -1019,7 +1024,7 @@ mod tests {
             e.message.contains("0.1") && e.message.contains("0.2") && e.message.contains("line 5")
         );
         let e = parse_err("n\nendheader\ntime\ta\n0\t1\n0\t2\n");
-        assert!(e.hint.unwrap().contains("duplicate time"));
+        assert!(e.hint.unwrap().to_string().contains("duplicate time"));
     }
 
     #[test]
@@ -1030,9 +1035,9 @@ mod tests {
             e.message.contains("nRows=4") && e.message.contains("3 data rows"),
             "{e}"
         );
-        assert!(e.hint.unwrap().contains("truncated"));
+        assert!(e.hint.unwrap().to_string().contains("truncated"));
         let e = parse_err(&STO.replace("nRows=3", "nRows=2"));
-        assert!(e.hint.unwrap().contains("drop"));
+        assert!(e.hint.unwrap().to_string().contains("drop"));
         let e = parse_err(&STO.replace("nColumns=3", "nColumns=2"));
         assert_eq!(e.line, Some(4));
         assert!(
@@ -1050,7 +1055,7 @@ mod tests {
     fn error_bad_header_values() {
         let e = parse_err(&STO.replace("inDegrees=yes", "inDegrees=true"));
         assert_eq!(e.line, Some(5));
-        assert!(e.hint.unwrap().contains("radians"));
+        assert!(e.hint.unwrap().to_string().contains("radians"));
         let e = parse_err(&STO.replace("version=1", "version=x"));
         assert_eq!(e.line, Some(2));
     }

@@ -8,6 +8,7 @@ use axum::response::{IntoResponse, Response};
 use serde_json::{json, Map, Value};
 
 use crate::io::external_loads::ExternalLoadsError;
+use crate::service::names::WireNames;
 use crate::Error;
 
 /// Prefix of every problem `type`.
@@ -343,8 +344,11 @@ impl ApiError {
                 format!("header {name} is given {times}: which one is meant is ambiguous")
             }
             ApiError::BodyTooLarge { limit } => {
-                hint =
-                    Some("send fewer frames or a shorter interval, or raise --body-limit".into());
+                hint = Some(
+                    "send fewer frames or a shorter interval, or ask the service's operator to \
+                     raise its body limit (GAITDECOMP_BODY_LIMIT)"
+                        .into(),
+                );
                 format!("the request body exceeds the limit of {limit} bytes")
             }
             ApiError::LimitExceeded {
@@ -376,7 +380,7 @@ impl ApiError {
             }
             ApiError::InvalidToken => {
                 hint = Some(
-                    "send Authorization: Bearer <api key>, a key of the service's --api-keys-file"
+                    "send Authorization: Bearer <api key>, a key of the service's API keys file"
                         .into(),
                 );
                 "the API key sent is not one of the service's keys".into()
@@ -387,7 +391,8 @@ impl ApiError {
             }
             ApiError::DeadlineExceeded { deadline_ms } => {
                 hint = Some(
-                    "send a shorter interval or fewer frames (stride), or raise --deadline-ms"
+                    "send a shorter interval or fewer frames (stride), or ask the service's \
+                     operator to raise its deadline (GAITDECOMP_DEADLINE_MS)"
                         .into(),
                 );
                 format!("the analysis took longer than the deadline of {deadline_ms} ms")
@@ -441,7 +446,7 @@ fn library_location(error: &Error, loc: &mut Location, hint: &mut Option<String>
             if loc.column.is_none() {
                 loc.column = e.column.clone();
             }
-            *hint = e.hint.clone();
+            *hint = e.hint.as_ref().map(|h| h.render(&WireNames));
             e.message.clone()
         }
         Error::ExternalLoads(e) => match e.as_ref() {
@@ -464,13 +469,13 @@ fn library_location(error: &Error, loc: &mut Location, hint: &mut Option<String>
                 if loc.column.is_none() {
                     loc.column = s.column.clone();
                 }
-                *hint = s.hint.clone();
+                *hint = s.hint.as_ref().map(|h| h.render(&WireNames));
                 s.message.clone()
             }
             other => other.to_string(),
         },
         Error::Input(e) => {
-            *hint = e.hint.clone();
+            *hint = e.hint.as_ref().map(|h| h.render(&WireNames));
             match &e.location {
                 Some(l) if loc.pointer.is_none() && loc.part.is_none() => {
                     format!("{l}: {}", e.message)
@@ -636,6 +641,7 @@ fn json_error(e: serde_path_to_error::Error<serde_json::Error>) -> ApiError {
     if msg == "expected value" {
         msg = "wrong type: expected one of the documented string values".into();
     }
+    let msg = wire_words(&msg);
     let pointer = if pointer.is_empty() {
         "/".to_string()
     } else {
@@ -646,6 +652,50 @@ fn json_error(e: serde_path_to_error::Error<serde_json::Error>) -> ApiError {
         pointer,
         hint: Some("see the request schema in GET /openapi.json".into()),
     }
+}
+
+/// serde's message in the words of the wire: the JSON types, not the Rust types they are
+/// parsed into (`struct KinematicsJson`, `f64`, `usize`), which a caller neither sent nor can
+/// look up (the pointer beside the message says which field).
+fn wire_words(msg: &str) -> String {
+    let mut out = msg.to_string();
+    for (rust, json) in [
+        ("expected f64", "expected a number"),
+        ("expected f32", "expected a number"),
+        ("expected usize", "expected a non-negative whole number"),
+        ("expected u64", "expected a non-negative whole number"),
+        ("expected u32", "expected a non-negative whole number"),
+        ("expected u16", "expected a non-negative whole number"),
+        ("expected u8", "expected a non-negative whole number"),
+        ("expected i64", "expected a whole number"),
+        ("expected i32", "expected a whole number"),
+        ("expected a sequence", "expected an array"),
+        ("expected a map", "expected an object"),
+        ("expected a borrowed string", "expected a string"),
+        ("expected unit", "expected null"),
+    ] {
+        out = out.replace(rust, json);
+    }
+    // A Rust type's name follows these words: replaced with what it is on the wire.
+    for (word, json) in [
+        ("untagged enum ", "the documented forms"),
+        ("struct variant ", "an object"),
+        ("tuple struct ", "an array"),
+        ("struct ", "an object"),
+        ("enum ", "one of the documented values"),
+    ] {
+        while let Some(i) = out.find(word) {
+            let rest = &out[i + word.len()..];
+            let end = rest
+                .find(|c: char| !(c.is_alphanumeric() || c == '_' || c == ':'))
+                .unwrap_or(rest.len());
+            out = format!("{}{json}{}", &out[..i], &rest[end..]);
+        }
+    }
+    out.replace(
+        "any variant of the documented forms",
+        "any of the documented forms",
+    )
 }
 
 /// At most this many characters of one echoed word (a name, an id, a key) in a problem.
@@ -889,5 +939,30 @@ fn duplicate(pointer: &str, key: &[u8], body: &[u8], at: usize) -> ApiError {
             "give each key of an object once: which of two values is meant is ambiguous (RFC 8259 §4), so neither is kept"
                 .into(),
         ),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::wire_words;
+
+    #[test]
+    fn rust_types_become_json_types() {
+        assert_eq!(
+            wire_words("invalid type: string \"x\", expected struct EventsJson"),
+            "invalid type: string \"x\", expected an object"
+        );
+        assert_eq!(
+            wire_words("invalid type: string \"x\", expected f64"),
+            "invalid type: string \"x\", expected a number"
+        );
+        assert_eq!(
+            wire_words("invalid value: integer `-1`, expected usize"),
+            "invalid value: integer `-1`, expected a non-negative whole number"
+        );
+        assert_eq!(
+            wire_words("data did not match any variant of untagged enum X"),
+            "data did not match any of the documented forms"
+        );
     }
 }

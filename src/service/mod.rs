@@ -19,6 +19,7 @@ pub mod metrics;
 pub mod model_cache;
 pub mod models;
 pub mod multipart;
+pub mod names;
 pub mod pool;
 pub mod request;
 pub mod routes;

@@ -9,15 +9,15 @@ use std::collections::BTreeMap;
 use axum::http::HeaderMap;
 use serde::Deserialize;
 
-use crate::commands::iaa::IaaArgs;
 use crate::io::external_loads::ExternalLoads;
 use crate::io::storage::Storage;
+use crate::pipeline::IaaOptions;
 use crate::service::error::{parse_json, ApiError};
 use crate::service::models::Registry;
 use crate::service::request::{
     iaa_job, locate, parse_inline_at, positions_args, trial_inputs, AngleUnitJson, ContactJson,
     EventsJson, FilterJson, ForcesFromJson, GroupsJson, IaaJob, IntegrationJson, IntervalJson,
-    Limits, PositionsJob, PositionsOptions, Prepared, SideJson,
+    Limits, PositionsFields, PositionsJob, Prepared, SideJson,
 };
 use crate::Error;
 
@@ -254,7 +254,7 @@ impl Parts {
         o: Common,
         registry: &Registry,
         limits: &Limits,
-    ) -> Result<(Prepared, IaaArgs), ApiError> {
+    ) -> Result<(Prepared, IaaOptions), ApiError> {
         let (model_id, model) = match (o.model_id, self.parts.get("model")) {
             (Some(id), None) => {
                 let entry = registry.get(id).ok_or_else(|| ApiError::UnknownModel {
@@ -354,10 +354,10 @@ impl Parts {
             "the ground reaction data (the ExternalLoads datafile)",
         )?;
         let external = ExternalLoads::from_parts(specs, data).map_err(|e| lib(e.into()))?;
-        let mut iaa = IaaArgs {
+        let mut iaa = IaaOptions {
             angles: o.angle_unit.map(|a| a.unit()),
             estimate_forces: o.estimate_forces,
-            ..IaaArgs::default()
+            ..IaaOptions::default()
         };
         crate::service::request::apply_contact(o.contact, &mut iaa, "options#")
             .map_err(in_options_part)?;
@@ -392,7 +392,7 @@ impl Parts {
             filter: &options.filter,
         };
         let (prepared, iaa) = self.prepare(common, registry, limits)?;
-        let po = PositionsOptions {
+        let po = PositionsFields {
             contact: options.contact.clone(),
             interval: options.interval.clone(),
             side: options.side,
@@ -404,11 +404,13 @@ impl Parts {
             time_series: options.time_series,
             residual_threshold_deg: options.residual_threshold_deg,
         };
-        let (args, overrides) = positions_args(&po, iaa, "options#").map_err(in_options_part)?;
+        let (iaa, options, overrides) =
+            positions_args(&po, iaa, "options#").map_err(in_options_part)?;
         Ok(PositionsJob {
             prepared,
             overrides,
-            args,
+            iaa,
+            options,
         })
     }
 
@@ -422,15 +424,19 @@ impl Parts {
             contact: &options.contact,
             filter: &options.filter,
         };
-        let (prepared, _) = self.prepare(common, registry, limits)?;
+        let (prepared, iaa) = self.prepare(common, registry, limits)?;
         let job = iaa_job(
             prepared,
+            iaa,
             options.interval,
             options.joint_moments,
             "options#",
         )
         .map_err(in_options_part)?;
-        if !job.joint_moments && job.prepared.forces.is_none() && !job.prepared.estimate_forces {
+        if !job.options.joint_moments
+            && job.prepared.forces.is_none()
+            && !job.prepared.estimate_forces
+        {
             return Err(bad(
                 "part 'forces' (actuator forces .sto, e.g. Actuation_force.sto) is missing: it is required unless options.joint_moments is true or options.actuator_forces is {\"from\": \"static_optimization\"}",
                 Some("forces"),

@@ -10,11 +10,10 @@ use crate::analysis::events::EndEvent;
 use crate::analysis::groups::{GroupOverrides, Side};
 use crate::analysis::integration::Integration;
 use crate::analysis::{ContactModel, SwitchRule};
-use crate::commands::analyze::{AnalyzeArgs, Interval};
-use crate::commands::iaa::{IaaArgs, TrialInputs};
 use crate::io::external_loads::{ExternalForceSpec, ExternalLoads};
 use crate::io::storage::Storage;
 use crate::model::Model;
+use crate::pipeline::{IaaOptions, Interval, PositionsOptions, TrialInputs};
 use crate::service::error::{ApiError, Location};
 use crate::service::models::{parse_inline, Registry};
 use crate::trial::angle_units::AngleUnit;
@@ -204,7 +203,7 @@ pub struct EventsJson {
 /// (the JSON body's fields, or the multipart `options` part: both keep their own field lists,
 /// since serde's `flatten` does not combine with `deny_unknown_fields`).
 #[derive(Debug, Clone, Default)]
-pub struct PositionsOptions {
+pub struct PositionsFields {
     pub contact: Option<ContactJson>,
     pub interval: Option<IntervalJson>,
     pub side: Option<SideJson>,
@@ -285,16 +284,15 @@ pub struct Prepared {
 pub struct PositionsJob {
     pub prepared: Prepared,
     pub overrides: GroupOverrides,
-    pub args: AnalyzeArgs,
+    /// The inputs' and forces' options.
+    pub iaa: IaaOptions,
+    pub options: PositionsOptions,
 }
 
 /// A valid induced acceleration analysis.
 pub struct IaaJob {
     pub prepared: Prepared,
-    pub from: Option<f64>,
-    pub to: Option<f64>,
-    pub times: Vec<f64>,
-    pub joint_moments: bool,
+    pub options: IaaOptions,
 }
 
 /// Where a location named by the library (a storage source, a CLI option) is in the request.
@@ -312,10 +310,10 @@ pub fn locate(error: &Error, options_prefix: &str) -> Location {
                 Some(data_source.clone())
             }
         },
-        Error::Input(i) => i
-            .location
-            .clone()
-            .map(|l| option_pointer(&l, options_prefix)),
+        Error::Input(i) => i.location.clone().or_else(|| {
+            i.field
+                .and_then(|f| crate::service::names::pointer(f, options_prefix))
+        }),
     };
     let mut loc = Location::default();
     let column = match error {
@@ -353,21 +351,6 @@ fn time_pointer(p: &str) -> String {
 
 fn escape(s: &str) -> String {
     s.replace('~', "~0").replace('/', "~1")
-}
-
-/// CLI option names used by the library, as pointers into the request's options.
-fn option_pointer(loc: &str, prefix: &str) -> String {
-    let p = match loc {
-        "--from/--to" | "--from" | "--to" | "--times" | "--events" => "/interval",
-        "--forces" => "/actuator_forces",
-        "--contact-bodies" => "/contact/bodies",
-        "--force-threshold" => "/contact/force_threshold_N",
-        "--side" => "/side",
-        "--stride" => "/stride",
-        "--filter-hz" => "/filter/cutoff_Hz",
-        other => return other.to_string(),
-    };
-    format!("{prefix}{p}")
 }
 
 fn lib(e: Error, prefix: &str) -> ApiError {
@@ -521,7 +504,7 @@ fn kinematics_storages(
 /// kinematics' sampling rate (positive, and below it: its error is located at
 /// `{prefix}/filter/cutoff_Hz`).
 pub fn filter_cutoff(f: &Option<FilterJson>, prefix: &str) -> Result<Option<f64>, ApiError> {
-    let default = IaaArgs::default().filter_hz;
+    let default = IaaOptions::default().filter_hz;
     match f {
         None => Ok(default),
         Some(FilterJson {
@@ -549,7 +532,7 @@ pub fn trial_inputs(
     q: Storage,
     rates: Option<(Storage, Storage)>,
     external: ExternalLoads,
-    args: &mut IaaArgs,
+    args: &mut IaaOptions,
     filter: &Option<FilterJson>,
     options_at: &str,
 ) -> Result<TrialInputs, ApiError> {
@@ -769,7 +752,7 @@ fn external_loads(
 /// would ignore are refused.
 pub fn apply_contact(
     c: &Option<ContactJson>,
-    args: &mut IaaArgs,
+    args: &mut IaaOptions,
     prefix: &str,
 ) -> Result<(), ApiError> {
     if let Some(c) = c {
@@ -840,7 +823,7 @@ fn prepare(
     filter: &Option<FilterJson>,
     registry: &Registry,
     limits: &Limits,
-) -> Result<(Prepared, IaaArgs), ApiError> {
+) -> Result<(Prepared, IaaOptions), ApiError> {
     let (model_id, model) = resolve_model(model, registry, limits)?;
     let (q, rates) = kinematics_storages(kin, &model, limits)?;
     let estimate_forces = forces.as_ref().is_some_and(|f| f.from.is_some());
@@ -849,10 +832,10 @@ fn prepare(
         None => None,
     };
     let external = external_loads(loads, &model, limits)?;
-    let mut args = IaaArgs {
+    let mut args = IaaOptions {
         angles: Some(kin.angle_unit.unit()),
         estimate_forces,
-        ..IaaArgs::default()
+        ..IaaOptions::default()
     };
     apply_contact(contact, &mut args, "")?;
     let model_name = model.name.clone();
@@ -929,41 +912,40 @@ pub fn positions_interval(i: &Option<IntervalJson>, prefix: &str) -> Result<Inte
     }
 }
 
-/// The options of an induced position analysis as the library's arguments.
+/// The options of an induced position analysis as the pipeline's options (defaults: the
+/// pipeline's, but for the time series), checked as the CLI's are.
 pub fn positions_args(
-    o: &PositionsOptions,
-    iaa: IaaArgs,
+    o: &PositionsFields,
+    iaa: IaaOptions,
     prefix: &str,
-) -> Result<(AnalyzeArgs, GroupOverrides), ApiError> {
+) -> Result<(IaaOptions, PositionsOptions, GroupOverrides), ApiError> {
     let interval = positions_interval(&o.interval, prefix)?;
-    let stride = o.stride.unwrap_or(1);
-    if stride == 0 {
-        return Err(ApiError::invalid(
-            "bad-option",
-            "stride must be at least 1",
-            format!("{prefix}/stride"),
-        ));
-    }
-    let residual = o.residual_threshold_deg.unwrap_or(1.0);
-    if !(residual.is_finite() && residual >= 0.0) {
-        return Err(ApiError::invalid(
-            "bad-option",
-            format!("residual_threshold_deg {residual} must be finite and non-negative"),
-            format!("{prefix}/residual_threshold_deg"),
-        ));
-    }
+    let default = PositionsOptions::default();
     let ev = o.events.clone().unwrap_or_default();
-    let threshold = ev.threshold_n.unwrap_or(10.0);
-    let hysteresis = ev.hysteresis_n.unwrap_or(0.0);
-    for (v, f) in [(threshold, "threshold_N"), (hysteresis, "hysteresis_N")] {
-        if !(v.is_finite() && v >= 0.0) {
-            return Err(ApiError::invalid(
-                "bad-option",
-                format!("{f} {v} must be finite and non-negative"),
-                format!("{prefix}/events/{f}"),
-            ));
-        }
-    }
+    let options = PositionsOptions {
+        interval,
+        side: o.side.map(|s| match s {
+            SideJson::R => Side::Right,
+            SideJson::L => Side::Left,
+        }),
+        stride: o.stride.unwrap_or(default.stride),
+        integration: match o.integration {
+            Some(IntegrationJson::Cubic) => Integration::CubicSpline,
+            Some(IntegrationJson::Trapezoid) => Integration::Trapezoid,
+            None => default.integration,
+        },
+        event_threshold: ev.threshold_n.unwrap_or(default.event_threshold),
+        event_hysteresis: ev.hysteresis_n.unwrap_or(default.event_hysteresis),
+        velocities: o.induced_velocities.unwrap_or(default.velocities),
+        // The per-frame series are nearly all of an answer's size (MBs for a stride): a report
+        // pipeline wants the contributions at t1, a plotting client asks for the series.
+        time_series: o.time_series.unwrap_or(false),
+        threads: default.threads,
+        residual_threshold: o
+            .residual_threshold_deg
+            .unwrap_or(default.residual_threshold),
+    };
+    options.check().map_err(|e| lib(e.into(), prefix))?;
     let mut overrides = GroupOverrides::default();
     if let Some(g) = &o.groups {
         for (kind, groups) in [("anatomical", &g.anatomical), ("custom", &g.custom)] {
@@ -992,35 +974,13 @@ pub fn positions_args(
         overrides.anatomical = g.anatomical.clone().unwrap_or_default();
         overrides.custom = g.custom.clone().unwrap_or_default();
     }
-    let args = AnalyzeArgs {
-        iaa,
-        interval,
-        side: o.side.map(|s| match s {
-            SideJson::R => Side::Right,
-            SideJson::L => Side::Left,
-        }),
-        stride,
-        integration: match o.integration {
-            Some(IntegrationJson::Cubic) => Integration::CubicSpline,
-            _ => Integration::Trapezoid,
-        },
-        groups: None,
-        event_threshold: threshold,
-        event_hysteresis: hysteresis,
-        velocities: o.induced_velocities.unwrap_or(false),
-        // The per-frame series are nearly all of an answer's size (MBs for a stride): a report
-        // pipeline wants the contributions at t1, a plotting client asks for the series.
-        time_series: o.time_series.unwrap_or(false),
-        threads: 1,
-        residual_threshold: residual,
-    };
-    Ok((args, overrides))
+    Ok((iaa, options, overrides))
 }
 
 impl PositionsRequest {
-    fn options(&self) -> PositionsOptions {
+    fn options(&self) -> PositionsFields {
         let o = self;
-        PositionsOptions {
+        PositionsFields {
             contact: o.contact.clone(),
             interval: o.interval.clone(),
             side: o.side,
@@ -1046,11 +1006,12 @@ impl PositionsRequest {
             registry,
             limits,
         )?;
-        let (args, overrides) = positions_args(&options, iaa, "")?;
+        let (iaa, options, overrides) = positions_args(&options, iaa, "")?;
         Ok(PositionsJob {
             prepared,
             overrides,
-            args,
+            iaa,
+            options,
         })
     }
 }
@@ -1060,6 +1021,7 @@ impl PositionsRequest {
 /// given unless `joint_moments` is the caller's (a field of the body, or a part).
 pub fn iaa_job(
     prepared: Prepared,
+    options: IaaOptions,
     interval: Option<IntervalJson>,
     joint_moments: Option<bool>,
     prefix: &str,
@@ -1084,16 +1046,19 @@ pub fn iaa_job(
     }
     Ok(IaaJob {
         prepared,
-        from: i.from_s,
-        to: i.to_s,
-        times: i.times_s.unwrap_or_default(),
-        joint_moments: joint_moments.unwrap_or(false),
+        options: IaaOptions {
+            from: i.from_s,
+            to: i.to_s,
+            times: i.times_s.unwrap_or_default(),
+            joint_moments: joint_moments.unwrap_or(IaaOptions::default().joint_moments),
+            ..options
+        },
     })
 }
 
 impl IaaRequest {
     pub fn into_job(self, registry: &Registry, limits: &Limits) -> Result<IaaJob, ApiError> {
-        let (prepared, _) = prepare(
+        let (prepared, options) = prepare(
             &self.model,
             &self.kinematics,
             &self.actuator_forces,
@@ -1103,8 +1068,11 @@ impl IaaRequest {
             registry,
             limits,
         )?;
-        let job = iaa_job(prepared, self.interval, self.joint_moments, "")?;
-        if !job.joint_moments && job.prepared.forces.is_none() && !job.prepared.estimate_forces {
+        let job = iaa_job(prepared, options, self.interval, self.joint_moments, "")?;
+        if !job.options.joint_moments
+            && job.prepared.forces.is_none()
+            && !job.prepared.estimate_forces
+        {
             return Err(ApiError::invalid(
                 "missing-input",
                 "actuator_forces are required unless joint_moments is true (send them, or {\"from\": \"static_optimization\"} to compute them)",

@@ -12,9 +12,8 @@ use axum::http::{header, HeaderMap, HeaderValue, StatusCode};
 use axum::response::{IntoResponse, Response};
 use serde_json::{json, Value};
 
-use crate::commands::analyze::{analyze, analyze_keeping, SeriesKept};
-use crate::commands::iaa::{problem_for_rows, run_problem_parallel, select_rows, IaaDocument};
-use crate::commands::static_optimization::estimated_forces;
+use crate::pipeline::analyze::{analyze, analyze_keeping, SeriesKept};
+use crate::pipeline::iaa::{iaa_problem, run_problem_parallel, IaaDocument};
 use crate::report::html;
 use crate::service::accept::negotiate;
 use crate::service::app::AppState;
@@ -143,7 +142,14 @@ fn computed_by(p: &Prepared) -> Value {
 /// from the results, with no tree between).
 pub fn run_positions(job: PositionsJob) -> Result<Vec<u8>, ApiError> {
     let p = &job.prepared;
-    let out = analyze(&p.inputs, p.forces.as_ref(), &job.overrides, &job.args).map_err(|e| {
+    let out = analyze(
+        &p.inputs,
+        p.forces.as_ref(),
+        &job.overrides,
+        &job.iaa,
+        &job.options,
+    )
+    .map_err(|e| {
         let at = locate(&e, p.options_at);
         ApiError::library(e, at)
     })?;
@@ -169,7 +175,8 @@ pub fn run_positions_report(job: PositionsJob, names: ReportNames) -> Result<Vec
         &p.inputs,
         p.forces.as_ref(),
         &job.overrides,
-        &job.args,
+        &job.iaa,
+        &job.options,
         SeriesKept::Reconstruction,
     )
     .map_err(|e| {
@@ -199,21 +206,9 @@ pub fn run_iaa(job: IaaJob) -> Result<Vec<u8>, ApiError> {
         let at = locate(&e, p.options_at);
         ApiError::library(e, at)
     };
-    let rows = select_rows(&p.inputs.kinematics, job.from, job.to, &job.times)
-        .map_err(|e| lib(e.into()))?;
-    let estimated = if p.estimate_forces && !job.joint_moments {
-        Some(estimated_forces(&p.inputs, &rows).map_err(lib)?)
-    } else {
-        None
-    };
-    let forces = p.forces.as_ref().or(estimated.as_ref().map(|e| &e.storage));
-    let mut problem = problem_for_rows(&p.inputs, rows, forces, job.joint_moments).map_err(lib)?;
+    let (problem, forces) = iaa_problem(&p.inputs, p.forces.as_ref(), &job.options).map_err(lib)?;
     let run = run_problem_parallel(&problem, 1).map_err(lib)?;
-    if let Some(e) = &estimated {
-        problem.warnings.extend(e.warnings.iter().cloned());
-    }
-    let doc =
-        IaaDocument::new(&problem, &run, estimated.as_ref().map(|e| &e.report)).map_err(lib)?;
+    let doc = IaaDocument::new(&problem, &run, forces.as_ref()).map_err(lib)?;
     Ok(serialised(&WithComputedBy {
         doc: &doc,
         computed_by: computed_by(p),

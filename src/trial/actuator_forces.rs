@@ -1,7 +1,7 @@
 //! Actuator forces per frame (N for path, point actuators; N·m for torque and coordinate
 //! actuators), mapped by name onto the model's actuators and onto the kinematics time grid.
 
-use crate::error::{Error, InputError};
+use crate::error::{Error, Field, Hint, InputError};
 use crate::io::storage::Storage;
 use crate::model::Model;
 
@@ -55,10 +55,22 @@ impl ActuatorForces {
             }
         }
         if !missing.is_empty() {
-            return Err(InputError::new("missing-actuator", format!("{} model actuator(s) have no force column: {}", missing.len(), missing.join(", ")))
-                .at(s.source.clone())
-                .with_hint("give a force for every actuator of the model (and of the --actuators file), by name")
-                .into());
+            return Err(InputError::new(
+                "missing-actuator",
+                format!(
+                    "{} model actuator(s) have no force column: {}",
+                    missing.len(),
+                    missing.join(", ")
+                ),
+            )
+            .at(s.source.clone())
+            .with_hint(
+                Hint::new()
+                    .text("give a force for every actuator of the model (and of the ")
+                    .field(Field::Actuators)
+                    .text(" file), by name"),
+            )
+            .into());
         }
         let extra: Vec<&str> = s
             .labels
@@ -70,9 +82,11 @@ impl ActuatorForces {
             let hint = if extra.iter().any(|e| {
                 ["FX", "FY", "FZ", "MX", "MY", "MZ"].contains(e) || e.ends_with("_reserve")
             }) {
-                "these look like CMC reserve/residual actuators: pass the CMC actuator file with --actuators"
+                Hint::new()
+                    .text("these look like CMC reserve/residual actuators: pass the CMC actuator file with ")
+                    .field(Field::Actuators)
             } else {
-                "every force column must name an actuator of the model"
+                Hint::from("every force column must name an actuator of the model")
             };
             return Err(InputError::new(
                 "unknown-actuator",

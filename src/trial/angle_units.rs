@@ -5,6 +5,7 @@
 
 use std::path::Path;
 
+use crate::error::{Hint, Setting};
 use crate::io::storage::{Storage, StorageError, TIME_TOLERANCE};
 
 /// Unit of the rotational columns of a file.
@@ -58,6 +59,15 @@ pub const RADIAN_LIMIT: f64 = 2.0 * std::f64::consts::PI;
 pub const DEGREES_PROOF: f64 = 2.0 * std::f64::consts::PI * 1.05;
 
 /// The file name of a source path, for messages that mention a second file.
+/// The hint to declare the unit: `first` or `second`, named per surface.
+fn explicit(first: AngleUnit, second: AngleUnit) -> Hint {
+    Hint::new()
+        .text("pass the unit explicitly: ")
+        .setting(Setting::Angles(first))
+        .text(" or ")
+        .setting(Setting::Angles(second))
+}
+
 fn short_name(source: &str) -> &str {
     Path::new(source)
         .file_name()
@@ -143,7 +153,7 @@ pub fn resolve_angle_unit(
         "no rotational column exceeds {m:.3} in magnitude (largest: column '{label}', \
          {value:.3} at t = {t} s)"
     );
-    let contradiction = |message: String, hint: &str| {
+    let contradiction = |message: String, hint: Hint| {
         StorageError::new(s.source.clone(), message)
             .in_column(label)
             .with_hint(hint)
@@ -156,7 +166,9 @@ pub fn resolve_angle_unit(
                     "angles were declared radians, but {reaches}: radian joint angles never \
                      exceed 2π (6.283) in gait, so these values are degrees"
                 ),
-                "pass --angles deg",
+                Hint::new()
+                    .text("pass ")
+                    .setting(Setting::Angles(AngleUnit::Degrees)),
             ));
         }
         if unit == AngleUnit::Degrees && proof_radians {
@@ -165,7 +177,9 @@ pub fn resolve_angle_unit(
                     "angles were declared degrees, but {stays}: gait in degrees always has a \
                      joint moving more than 2π (6.283) degrees, so these values look like radians"
                 ),
-                "pass --angles rad",
+                Hint::new()
+                    .text("pass ")
+                    .setting(Setting::Angles(AngleUnit::Radians)),
             ));
         }
         let warning = match s.in_degrees {
@@ -205,7 +219,7 @@ pub fn resolve_angle_unit(
                 "header says inDegrees=yes, but {stays}: gait in degrees always has a joint \
                  moving more than 2π (6.283) degrees, so these values look like radians"
             ),
-            "pass the unit explicitly: --angles rad or --angles deg",
+            explicit(AngleUnit::Radians, AngleUnit::Degrees),
         )),
         Some(true) => Ok(AngleResolution {
             unit: AngleUnit::Degrees,
@@ -233,7 +247,7 @@ pub fn resolve_angle_unit(
                 "no inDegrees in the header and the data do not tell the angle unit: the largest \
                  rotational value, {reaches}, is between 2π and 2π·1.05"
             ),
-            "pass the unit explicitly: --angles deg or --angles rad",
+            explicit(AngleUnit::Degrees, AngleUnit::Radians),
         )),
     }
 }
@@ -420,10 +434,10 @@ mod tests {
         let e = resolve_angle_unit(&q_file(None, DEG), ROT, Some(Radians)).unwrap_err();
         assert_eq!(e.column.as_deref(), Some("knee"));
         assert!(e.message.contains("-68.400"), "{e}");
-        assert!(e.hint.unwrap().contains("--angles deg"));
+        assert!(e.hint.unwrap().to_string().contains("--angles deg"));
         let e = resolve_angle_unit(&q_file(Some("yes"), RAD), ROT, Some(Degrees)).unwrap_err();
         assert!(e.message.contains("-1.190"), "{e}");
-        assert!(e.hint.unwrap().contains("--angles rad"));
+        assert!(e.hint.unwrap().to_string().contains("--angles rad"));
         let r = resolve_angle_unit(&q_file(None, RAD), ROT, Some(Radians)).unwrap();
         assert_eq!((r.unit, r.source), (Radians, AngleUnitSource::User));
         // Translations (pelvis_tx = 50) are not looked at.
@@ -451,14 +465,14 @@ mod tests {
         let e = resolve_angle_unit(&q_file(Some("yes"), RAD), ROT, None).unwrap_err();
         assert_eq!(e.column.as_deref(), Some("knee"));
         assert!(e.message.contains("inDegrees=yes"));
-        assert!(e.hint.unwrap().contains("explicitly"));
+        assert!(e.hint.unwrap().to_string().contains("explicitly"));
         let r = resolve_angle_unit(&q_file(None, DEG), ROT, None).unwrap();
         assert_eq!((r.unit, r.source), (Degrees, Data));
         assert!(r.warning.is_some());
         let r = resolve_angle_unit(&q_file(None, RAD), ROT, None).unwrap();
         assert_eq!((r.unit, r.source), (Radians, Data));
         let e = resolve_angle_unit(&q_file(None, AMBIGUOUS), ROT, None).unwrap_err();
-        assert!(e.hint.unwrap().contains("explicitly"));
+        assert!(e.hint.unwrap().to_string().contains("explicitly"));
         // The ambiguous zone follows a header flag.
         let r = resolve_angle_unit(&q_file(Some("yes"), AMBIGUOUS), ROT, None).unwrap();
         assert_eq!(r.unit, Degrees);

@@ -1,6 +1,6 @@
 //! Kinematics (q, u, u̇ per frame) mapped by column name onto a model's coordinates, in SI units.
 
-use crate::error::InputError;
+use crate::error::{Field, InputError};
 use crate::io::storage::Storage;
 use crate::model::{Model, MotionType};
 use crate::trial::angle_units::{check_rate_unit, resolve_angle_unit, AngleResolution, AngleUnit};
@@ -251,8 +251,9 @@ impl Kinematics {
             let fs = 1.0 / mean;
             for k in 0..nq {
                 let x: Vec<f64> = self.q.iter().map(|r| r[k]).collect();
-                let y = crate::signal::lowpass_zero_lag(&x, fs, fc)
-                    .map_err(|e| InputError::new("bad-filter", e.0).at("--filter-hz"))?;
+                let y = crate::signal::lowpass_zero_lag(&x, fs, fc).map_err(|e| {
+                    InputError::new("bad-filter", e.0).at_field(Field::FilterCutoff)
+                })?;
                 for (r, v) in self.q.iter_mut().zip(y) {
                     r[k] = v;
                 }
@@ -297,7 +298,7 @@ impl Kinematics {
                         "time-out-of-range",
                         format!("requested time {t} s is outside the data [{t0}, {t1}] s"),
                     )
-                    .at("--times")
+                    .at_field(Field::Times)
                     .with_hint("ask only for times the kinematics cover"));
                 }
                 let i = self.time.partition_point(|&x| x < t);

@@ -44,7 +44,15 @@ use nalgebra::{DMatrix, DVector};
 use crate::analysis::generalized_forces::{actuator_columns, external_load_force};
 use crate::analysis::passive::{passive_elements, PassiveElement};
 use crate::dynamics::{self, Data};
-use crate::error::InputError;
+use crate::error::{Field, Hint, InputError};
+
+/// The hint of what static optimization cannot do: the forces can be given instead.
+pub(crate) fn give_forces() -> Hint {
+    Hint::new()
+        .text("give the muscle forces instead (")
+        .field(Field::Forces)
+        .text(")")
+}
 use crate::geometry::{path_geometry, PathScratch};
 use crate::model::{Force, Model};
 use crate::trial::AppliedLoad;
@@ -201,7 +209,7 @@ impl<'m> StaticOptimizer<'m> {
                     cut_list(&unsupported)
                 ),
             )
-            .with_hint("give the muscle forces instead (--forces), or convert the muscles to one of these classes (OpenSim's Thelen2003Muscle, Millard2012EquilibriumMuscle or DeGrooteFregly2016Muscle)"));
+            .with_hint(give_forces().text(", or convert the muscles to one of these classes (OpenSim's Thelen2003Muscle, Millard2012EquilibriumMuscle or DeGrooteFregly2016Muscle)")));
         }
         // Each muscle's curves, built as OpenSim finalizes the muscle.
         let mut capacity = Vec::with_capacity(actuators.len());
@@ -249,9 +257,7 @@ impl<'m> StaticOptimizer<'m> {
                     prescribed.join(", ")
                 ),
             )
-            .with_hint(
-                "give the muscle forces instead (--forces), or unprescribe them in the model",
-            ));
+            .with_hint(give_forces().text(", or unprescribe them in the model")));
         }
         let reduction = reduced::Reduction::new(model)?;
         let passive = passive_elements(model)

@@ -15,6 +15,7 @@
 
 use nalgebra::DMatrix;
 
+use crate::analysis::static_optimization::give_forces;
 use crate::error::InputError;
 use crate::model::Model;
 
@@ -43,7 +44,7 @@ impl Reduction {
                         model.coordinates[c.dependent].name
                     ),
                 )
-                .with_hint("give the muscle forces instead (--forces)"));
+                .with_hint(give_forces()));
             }
             dependent[c.dependent] = true;
         }
@@ -58,7 +59,7 @@ impl Reduction {
                         model.coordinates[c.independent].name
                     ),
                 )
-                .with_hint("give the muscle forces instead (--forces)"));
+                .with_hint(give_forces()));
             }
         }
         if locked.is_empty() && !dependent.contains(&true) {
