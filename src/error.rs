@@ -144,3 +144,134 @@ impl From<InputError> for Error {
         Error::Input(Box::new(e))
     }
 }
+
+/// Every kind [`Error::kind`] can answer: the model's, the files', and each kind of
+/// [`InputError`] the library builds (checked against the sources by a test below). The
+/// service answers each as a problem type of its own.
+pub const KINDS: &[&str] = &[
+    "model-xml",
+    "model-unsupported",
+    "model-invalid",
+    "model-missing-reference",
+    "storage-file",
+    "external-loads-file",
+    "bad-filter",
+    "bad-interval",
+    "bad-kinematics",
+    "bad-option",
+    "bad-speeds",
+    "bad-stride",
+    "cannot-write",
+    "conflicting-forces",
+    "event-not-found",
+    "external-loads-data",
+    "file-unreadable",
+    "file-unwritable",
+    "fixture",
+    "force-velocity-diverged",
+    "implausible-value",
+    "internal-error",
+    "invalid-activation-exponent",
+    "invalid-force-element",
+    "invalid-groups",
+    "invalid-muscle",
+    "irregular-sampling",
+    "missing-actuator",
+    "missing-coordinate",
+    "missing-input",
+    "muscle-capacity-undefined",
+    "muscle-curve-failed",
+    "muscle-passive-force-undefined",
+    "no-actuators",
+    "passive-fiber-force-without-static-optimization",
+    "report-failed",
+    "singular-contact-constraint",
+    "singular-mass-matrix",
+    "static-optimization-infeasible",
+    "time-grid-mismatch",
+    "time-grids-do-not-overlap",
+    "time-out-of-range",
+    "too-few-frames",
+    "unknown-actuator",
+    "unknown-body",
+    "unknown-contact-body",
+    "unknown-coordinate",
+    "unsupported-constraints",
+    "unsupported-force-element",
+    "unsupported-muscle-class",
+];
+
+#[cfg(test)]
+mod tests {
+    use super::KINDS;
+    use crate::model::ModelErrorKind;
+
+    /// The kind literals of every `InputError::new(` in the crate's sources (a kind that is
+    /// not a literal is reported as such: the list could not be checked).
+    fn kinds_in_sources() -> Vec<(String, String)> {
+        let mut found = Vec::new();
+        let mut dirs = vec![std::path::PathBuf::from(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/src"
+        ))];
+        while let Some(d) = dirs.pop() {
+            for e in std::fs::read_dir(&d).unwrap() {
+                let p = e.unwrap().path();
+                if p.is_dir() {
+                    dirs.push(p);
+                    continue;
+                }
+                if p.extension().is_none_or(|x| x != "rs") {
+                    continue;
+                }
+                let text = std::fs::read_to_string(&p).unwrap();
+                for (i, _) in text.match_indices("InputError::new(") {
+                    let rest = text[i + "InputError::new(".len()..].trim_start();
+                    let kind = match rest.strip_prefix('"') {
+                        Some(r) => r[..r.find('"').unwrap()].to_string(),
+                        None => format!("(not a literal: {})", &rest[..rest.len().min(30)]),
+                    };
+                    found.push((kind, p.display().to_string()));
+                }
+            }
+        }
+        found
+    }
+
+    #[test]
+    fn every_kind_the_library_builds_is_listed() {
+        let found = kinds_in_sources();
+        assert!(found.len() > 50, "{} InputErrors found", found.len());
+        // (this file's own mentions are this test's)
+        let missing: Vec<_> = found
+            .iter()
+            .filter(|(k, p)| !KINDS.contains(&k.as_str()) && !p.ends_with("/src/error.rs"))
+            .collect();
+        assert!(missing.is_empty(), "kinds not in KINDS: {missing:?}");
+        let models = [
+            ModelErrorKind::Xml,
+            ModelErrorKind::Unsupported,
+            ModelErrorKind::Invalid,
+            ModelErrorKind::MissingReference,
+        ];
+        for k in models {
+            // (exhaustive: a new kind of model error fails to compile here)
+            match k {
+                ModelErrorKind::Xml
+                | ModelErrorKind::Unsupported
+                | ModelErrorKind::Invalid
+                | ModelErrorKind::MissingReference => {}
+            }
+            assert!(KINDS.contains(&format!("model-{}", k.as_str()).as_str()));
+        }
+        // and nothing stale: every listed input kind is built somewhere
+        for k in KINDS.iter().filter(|k| {
+            !k.starts_with("model-") && !["storage-file", "external-loads-file"].contains(k)
+        }) {
+            assert!(
+                found.iter().any(|(f, _)| f == k),
+                "{k} is listed but never built"
+            );
+        }
+    }
+}

@@ -2,7 +2,8 @@
 //!
 //! The pipeline, one folder per stage: [`model`] (load `.osim`), [`io`] (storage files),
 //! [`trial`] (inputs mapped onto a model), [`dynamics`] and [`geometry`] (the numeric core, no
-//! I/O), [`report`] (JSON documents), [`commands`] (what the CLI and the service run).
+//! I/O), [`report`] (JSON documents), [`pipeline`] (the analyses on inputs in memory, with their
+//! options: what the CLI and the service run), [`commands`] (the CLI's commands: files in).
 
 // Index loops over coordinates and frames read like the equations they implement.
 #![allow(clippy::needless_range_loop)]

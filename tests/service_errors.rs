@@ -4,6 +4,8 @@
 #[path = "service_support.rs"]
 mod support;
 
+use gaitdecomp::service::models::DEFAULT_MODEL_OSIM;
+use gaitdecomp::service::Server;
 use reqwest::blocking::multipart::{Form, Part};
 use serde_json::{json, Value};
 use support::*;
@@ -70,7 +72,7 @@ fn with(f: impl FnOnce(&mut Value)) -> Body {
 
 fn files() -> Vec<(&'static str, String)> {
     let req = base();
-    let dir = scratch("errors-files");
+    let dir = scratch(&unique("errors-files"));
     let f = write_trial_files(&req, &dir);
     let read = |p: &std::path::Path| std::fs::read_to_string(p).unwrap();
     let parts = vec![
@@ -87,6 +89,13 @@ fn files() -> Vec<(&'static str, String)> {
     ];
     let _ = std::fs::remove_dir_all(dir);
     parts
+}
+
+/// A scratch folder name of its own: the tests of this file run at once, each writing files.
+fn unique(name: &str) -> String {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    static NEXT: AtomicUsize = AtomicUsize::new(0);
+    format!("{name}-{}", NEXT.fetch_add(1, Ordering::Relaxed))
 }
 
 fn mp(f: impl FnOnce(&mut Vec<(&'static str, String)>)) -> Body {
@@ -133,7 +142,7 @@ fn q_only_iaa(f: impl FnOnce(&mut Value)) -> Body {
 
 /// The coordinates-only trial as multipart files (kinematics part only).
 fn q_only_mp(f: impl FnOnce(&mut Vec<(&'static str, String)>)) -> Body {
-    let dir = scratch("errors-q-only");
+    let dir = scratch(&unique("errors-q-only"));
     let t = write_trial_files(&standing_request(8, Some(20.0)), &dir);
     let read = |p: &std::path::Path| std::fs::read_to_string(p).unwrap();
     let mut parts = vec![
@@ -423,71 +432,7 @@ fn malformed_requests_get_their_own_4xx_problem() {
         Default::default();
     for case in &cases {
         assert!(names.insert(case.name), "duplicate case {}", case.name);
-        let url = format!("{}{}", server.url(), case.path);
-        let cl = client();
-        let mut oversize = 0;
-        let r = match &case.body {
-            Body::Oversize(n) => {
-                oversize = *n;
-                None
-            }
-            Body::Json(v) => Some(
-                cl.post(&url)
-                    .header("content-type", "application/json")
-                    .body(v.to_string())
-                    .send(),
-            ),
-            Body::Raw(ct, b) if case.method == "GET" => {
-                let _ = (ct, b);
-                Some(cl.get(&url).send())
-            }
-            Body::Raw(ct, b) => Some(
-                cl.post(&url)
-                    .header("content-type", *ct)
-                    .body(b.clone())
-                    .send(),
-            ),
-            Body::Multipart(parts) => {
-                let mut form = Form::new();
-                for (n, t) in parts {
-                    form = form.part(*n, Part::text(t.clone()));
-                }
-                Some(cl.post(&url).multipart(form).send())
-            }
-            Body::Typed(parts) => {
-                let mut form = Form::new();
-                for (n, t, ct) in parts {
-                    let mut part = Part::bytes(t.clone());
-                    if let Some(ct) = ct {
-                        part = part.mime_str(ct).unwrap();
-                    }
-                    form = form.part(*n, part);
-                }
-                Some(cl.post(&url).multipart(form).send())
-            }
-            Body::Headers(headers, b) => {
-                let mut r = cl.post(&url).body(b.clone());
-                for (k, v) in headers {
-                    r = r.header(*k, *v);
-                }
-                Some(r.send())
-            }
-        };
-        let (status, ct, challenge, p) = match r {
-            Some(r) => {
-                let r = r.expect("request");
-                let challenge = r
-                    .headers()
-                    .get("www-authenticate")
-                    .map(|v| v.to_str().unwrap().to_string());
-                let (s, ct, p) = answer(r);
-                (s, ct, challenge, p)
-            }
-            None => {
-                let (s, ct, p) = raw_oversize(&server.addr, case.path, oversize);
-                (s, ct, None, p)
-            }
-        };
+        let (status, ct, challenge, p) = send(&server, case);
         let kind = p["type"]
             .as_str()
             .unwrap_or("")
@@ -544,6 +489,76 @@ fn malformed_requests_get_their_own_4xx_problem() {
     assert_eq!(s, 200);
 }
 
+/// Sends a case's request to `server`: (status, content type, `WWW-Authenticate`, body).
+fn send(server: &Server, case: &Case) -> (u16, String, Option<String>, Value) {
+    let url = format!("{}{}", server.url(), case.path);
+    let cl = client();
+    let mut oversize = 0;
+    let r = match &case.body {
+        Body::Oversize(n) => {
+            oversize = *n;
+            None
+        }
+        Body::Json(v) => Some(
+            cl.post(&url)
+                .header("content-type", "application/json")
+                .body(v.to_string())
+                .send(),
+        ),
+        Body::Raw(ct, b) if case.method == "GET" => {
+            let _ = (ct, b);
+            Some(cl.get(&url).send())
+        }
+        Body::Raw(ct, b) => Some(
+            cl.post(&url)
+                .header("content-type", *ct)
+                .body(b.clone())
+                .send(),
+        ),
+        Body::Multipart(parts) => {
+            let mut form = Form::new();
+            for (n, t) in parts {
+                form = form.part(*n, Part::text(t.clone()));
+            }
+            Some(cl.post(&url).multipart(form).send())
+        }
+        Body::Typed(parts) => {
+            let mut form = Form::new();
+            for (n, t, ct) in parts {
+                let mut part = Part::bytes(t.clone());
+                if let Some(ct) = ct {
+                    part = part.mime_str(ct).unwrap();
+                }
+                form = form.part(*n, part);
+            }
+            Some(cl.post(&url).multipart(form).send())
+        }
+        Body::Headers(headers, b) => {
+            let mut r = cl.post(&url).body(b.clone());
+            for (k, v) in headers {
+                r = r.header(*k, *v);
+            }
+            Some(r.send())
+        }
+    };
+    let (status, ct, challenge, p) = match r {
+        Some(r) => {
+            let r = r.expect("request");
+            let challenge = r
+                .headers()
+                .get("www-authenticate")
+                .map(|v| v.to_str().unwrap().to_string());
+            let (s, ct, p) = answer(r);
+            (s, ct, challenge, p)
+        }
+        None => {
+            let (s, ct, p) = raw_oversize(&server.addr, case.path, oversize);
+            (s, ct, None, p)
+        }
+    };
+    (status, ct, challenge, p)
+}
+
 /// POSTs `n` bytes with a Content-Length over a raw socket, ignoring write errors (the server
 /// may refuse before reading), and reads the answer.
 fn raw_oversize(addr: &std::net::SocketAddr, path: &str, n: usize) -> (u16, String, Value) {
@@ -573,4 +588,540 @@ fn raw_oversize(addr: &std::net::SocketAddr, path: &str, n: usize) -> (u16, Stri
         ct,
         serde_json::from_str(body).unwrap_or(Value::Null),
     )
+}
+
+/// The kinds no request can provoke, and why (each is a kind of the enumeration: checked).
+const NOT_OVER_HTTP: &[(&str, &str)] = &[
+    ("bad-speeds", "u̇ from the speeds' spline is the CLI static optimization's input; a request sends speeds and accelerations both, or neither"),
+    ("cannot-write", "the CLI's --sto files"),
+    ("file-unwritable", "the CLI's --report file"),
+    ("file-unreadable", "the CLI's groups file"),
+    ("fixture", "the CLI's make-fixture"),
+    ("report-failed", "the CLI's report; the service's is an internal-error"),
+    ("conflicting-forces", "a request giving forces and asking for them is refused first, as bad-forces or invalid-multipart"),
+    ("invalid-activation-exponent", "the service has no activation exponent"),
+    ("passive-fiber-force-without-static-optimization", "the service has no passive fiber force option"),
+    ("muscle-passive-force-undefined", "the service has no passive fiber force option"),
+    ("shutting-down", "answered only while the server drains, between its stop and its last connection"),
+];
+
+/// The kinds a request can provoke only with a model or trial built to break a solver: not
+/// provoked here (their wording is typed like every other's: hints name options as `Setting`s).
+const NOT_PROVOKED: &[(&str, &str)] = &[
+    (
+        "bad-kinematics",
+        "a coordinate series no spline fits (finite, increasing times: none found)",
+    ),
+    (
+        "force-velocity-diverged",
+        "a muscle whose force-velocity inversion diverges",
+    ),
+    (
+        "muscle-capacity-undefined",
+        "a muscle without force capacity at a frame",
+    ),
+    (
+        "muscle-curve-failed",
+        "a Millard muscle whose curves cannot be built",
+    ),
+    (
+        "invalid-muscle",
+        "a Millard muscle with an invalid curve property",
+    ),
+    (
+        "singular-mass-matrix",
+        "a model whose mass matrix is singular at a frame",
+    ),
+    (
+        "singular-contact-constraint",
+        "contact constraints that are linearly dependent at a frame",
+    ),
+    (
+        "unsupported-constraints",
+        "chained couplers or prescribed coordinates in static optimization",
+    ),
+    (
+        "unsupported-force-element",
+        "a force element class the loader keeps but the analysis cannot evaluate",
+    ),
+    (
+        "static-optimization-infeasible",
+        "a trial the model's actuators cannot move",
+    ),
+];
+
+/// Where a problem string names a CLI flag or a Rust type: the words a caller of the HTTP API
+/// neither sent nor can use.
+fn foreign_words(s: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    let b = s.as_bytes();
+    for (i, _) in s.match_indices("--") {
+        let before_ok = i == 0 || b" \t\n(\"'`".contains(&b[i - 1]);
+        if before_ok && b.get(i + 2).is_some_and(|c| c.is_ascii_lowercase()) {
+            out.push(format!("CLI flag at {i}"));
+        }
+    }
+    for w in [
+        "struct ", "enum ", "Json", "Vec<", "Option<", "f64", "usize", "::",
+    ] {
+        if s.contains(w) {
+            out.push(format!("Rust word {w:?}"));
+        }
+    }
+    out
+}
+
+#[test]
+fn foreign_words_are_found() {
+    assert!(foreign_words(r#"pass "side": "r" or "side": "l""#).is_empty());
+    for s in [
+        "pass --side r",
+        "(--forces)",
+        "--from/--to: the interval",
+        "expected struct EventsJson",
+        "expected f64",
+        "Vec<String>",
+        "crate::Error",
+    ] {
+        assert!(!foreign_words(s).is_empty(), "{s}");
+    }
+    for s in [
+        "a range -- of values",
+        "see GET /openapi.json",
+        "urn:gaitdecomp:problem:x",
+    ] {
+        assert!(foreign_words(s).is_empty(), "{s}");
+    }
+}
+
+/// Every string of a problem (title, detail, hint, pointer, ...), with its field.
+fn strings(v: &Value, at: &str, out: &mut Vec<(String, String)>) {
+    match v {
+        Value::String(s) => out.push((at.to_string(), s.clone())),
+        Value::Array(a) => a
+            .iter()
+            .enumerate()
+            .for_each(|(i, x)| strings(x, &format!("{at}/{i}"), out)),
+        Value::Object(o) => o
+            .iter()
+            .for_each(|(k, x)| strings(x, &format!("{at}/{k}"), out)),
+        _ => {}
+    }
+}
+
+/// Requests of the kinds the table of malformed requests does not reach.
+fn more_cases() -> Vec<Case> {
+    let c = |name, path, body, status, kind| Case {
+        name,
+        method: "POST",
+        path,
+        body,
+        status,
+        kind,
+        at: None,
+        detail: &[],
+        hint: false,
+        short: false,
+        challenge: None,
+    };
+    let zero_stiffness = DEFAULT_MODEL_OSIM.replacen(
+        "<upper_stiffness>0.7582</upper_stiffness>",
+        "<upper_stiffness>0</upper_stiffness>",
+        1,
+    );
+    assert_ne!(zero_stiffness, DEFAULT_MODEL_OSIM);
+    let negative_mass = {
+        let i = DEFAULT_MODEL_OSIM.find("<mass>").unwrap() + "<mass>".len();
+        let j = i + DEFAULT_MODEL_OSIM[i..].find('<').unwrap();
+        format!("{}-1{}", &DEFAULT_MODEL_OSIM[..i], &DEFAULT_MODEL_OSIM[j..])
+    };
+    let no_forces = {
+        let i = DEFAULT_MODEL_OSIM.find("<ForceSet").unwrap();
+        let end = "</ForceSet>";
+        let j = DEFAULT_MODEL_OSIM.find(end).unwrap() + end.len();
+        format!("{}{}", &DEFAULT_MODEL_OSIM[..i], &DEFAULT_MODEL_OSIM[j..])
+    };
+    let rigid = DEFAULT_MODEL_OSIM.replacen("Thelen2003Muscle", "RigidTendonMuscle", 2);
+    let inline = |osim: String, estimate: bool| {
+        with(move |v| {
+            v["model"] = json!({"osim": osim});
+            if estimate {
+                v["actuator_forces"] = json!({"from": "static_optimization"});
+            }
+        })
+    };
+    let four_frames_q_only = files()
+        .into_iter()
+        .filter(|(n, _)| *n != "speeds" && *n != "accelerations")
+        .collect::<Vec<_>>();
+    let other_grid_speeds = {
+        let dir = scratch(&unique("errors-grid"));
+        let t = write_trial_files(&standing_request(5, Some(20.0)), &dir);
+        let u = std::fs::read_to_string(&t.u).unwrap();
+        let _ = std::fs::remove_dir_all(dir);
+        u
+    };
+    vec![
+        c(
+            "inline model with a zero-stiffness limit force",
+            IP,
+            inline(zero_stiffness.clone(), false),
+            422,
+            "invalid-force-element",
+        ),
+        c(
+            "multipart: model with a zero-stiffness limit force",
+            IP,
+            mp(|p| {
+                set_part(p, "options", json!({"side": "r"}).to_string());
+                p.push(("model", zero_stiffness));
+            }),
+            422,
+            "invalid-force-element",
+        ),
+        c(
+            "inline model with a negative mass",
+            IP,
+            inline(negative_mass.clone(), false),
+            422,
+            "model-invalid",
+        ),
+        c(
+            "multipart: model with a negative mass",
+            IAA,
+            iaa_mp(|p| {
+                set_part(p, "options", "{}".into());
+                p.push(("model", negative_mass));
+            }),
+            422,
+            "model-invalid",
+        ),
+        c(
+            "static optimization of a model without actuators",
+            IP,
+            inline(no_forces, true),
+            422,
+            "no-actuators",
+        ),
+        c(
+            "static optimization of rigid-tendon muscles",
+            IP,
+            inline(rigid, true),
+            422,
+            "unsupported-muscle-class",
+        ),
+        c(
+            "implausible muscle force",
+            IP,
+            with(|v| v["actuator_forces"]["forces_N"]["vasti_r"] = json!([1e9, 1e9, 1e9, 1e9])),
+            422,
+            "implausible-value",
+        ),
+        c(
+            "forces both sent and asked for",
+            IP,
+            with(|v| v["actuator_forces"]["from"] = json!("static_optimization")),
+            422,
+            "bad-forces",
+        ),
+        c(
+            "inspect: model not UTF-8",
+            INSPECT,
+            Body::Raw("application/xml", vec![b'<', 0xff, 0xfe, b'>']),
+            422,
+            "invalid-encoding",
+        ),
+        c(
+            "HTML report of an analysis that cannot be one",
+            IAA,
+            Body::Headers(
+                vec![
+                    ("content-type", "application/json"),
+                    ("accept", "image/png"),
+                ],
+                base().to_string().into_bytes(),
+            ),
+            406,
+            "not-acceptable",
+        ),
+        c(
+            "multipart: coordinates only, too few frames",
+            IP,
+            Body::Multipart(four_frames_q_only),
+            422,
+            "too-few-frames",
+        ),
+        c(
+            "multipart: speeds on another time grid",
+            IP,
+            mp(|p| set_part(p, "speeds", other_grid_speeds)),
+            422,
+            "time-grid-mismatch",
+        ),
+        c(
+            "a panic in the analysis",
+            IP,
+            Body::Headers(
+                vec![
+                    ("content-type", "application/json"),
+                    ("x-gaitdecomp-test-panic", "1"),
+                ],
+                base().to_string().into_bytes(),
+            ),
+            500,
+            "internal-error",
+        ),
+    ]
+}
+
+/// Problem kinds seen, by the kind of body that provoked them.
+type Seen = std::collections::BTreeMap<String, std::collections::BTreeSet<&'static str>>;
+
+/// Records a problem's kind (`body`: how it was provoked) and any foreign word in its strings.
+fn check(
+    seen: &mut Seen,
+    failures: &mut Vec<String>,
+    name: &str,
+    body: &'static str,
+    status: u16,
+    p: &Value,
+) {
+    let kind = p["type"]
+        .as_str()
+        .unwrap_or("")
+        .trim_start_matches("urn:gaitdecomp:problem:")
+        .to_string();
+    if status < 400 || kind.is_empty() {
+        failures.push(format!("{name}: no problem ({status}): {p}"));
+        return;
+    }
+    let mut all = Vec::new();
+    strings(p, "", &mut all);
+    for (field, text) in all {
+        for w in foreign_words(&text) {
+            failures.push(format!("{name} ({kind}): {field} has a {w}: {text:?}"));
+        }
+    }
+    seen.entry(kind).or_default().insert(body);
+}
+
+/// Every problem type the service can answer ([`problem_kinds`]: its own and the library's),
+/// provoked over a real server with JSON and, where the kind can arise there, multipart
+/// requests: none names a CLI flag or a Rust type in any of its strings. The kinds no request
+/// can provoke are listed with why; the lists and the enumeration are checked against each other.
+#[test]
+fn every_problem_type_is_worded_for_the_wire() {
+    use gaitdecomp::service::error::problem_kinds;
+    let mut seen = Seen::new();
+    let mut failures = Vec::new();
+    let body_kind = |b: &Body| match b {
+        Body::Multipart(_) | Body::Typed(_) => "multipart",
+        Body::Raw(ct, _) if ct.starts_with("multipart/") => "multipart",
+        _ => "json",
+    };
+
+    let server = start(|c| {
+        c.body_limit = 2 * 1024 * 1024;
+        c.max_frames = 10_000;
+    });
+    let (table, more) = (cases(), more_cases());
+    for case in table.iter().chain(&more) {
+        let (status, _, _, p) = send(&server, case);
+        if more.iter().any(|m| m.name == case.name) {
+            let kind = p["type"].as_str().unwrap_or("");
+            if status != case.status || !kind.ends_with(&format!(":{}", case.kind)) {
+                failures.push(format!(
+                    "{}: expected {} {}, got {status} {p}",
+                    case.name, case.status, case.kind
+                ));
+            }
+        }
+        check(
+            &mut seen,
+            &mut failures,
+            case.name,
+            body_kind(&case.body),
+            status,
+            &p,
+        );
+    }
+
+    // Kinds of a server configured for them.
+    let dir = scratch(&unique("errors-keys"));
+    let keys = dir.join("keys.txt");
+    std::fs::write(&keys, "key-one\n").unwrap();
+    let keyed = start(|c| c.api_keys_file = Some(keys.clone()));
+    for (name, auth) in [
+        ("no API key", None),
+        ("a wrong API key", Some("Bearer nope")),
+    ] {
+        let mut r = client().get(format!("{}/v1/models", keyed.url()));
+        if let Some(a) = auth {
+            r = r.header("authorization", a);
+        }
+        let (status, _, p) = answer(r.send().unwrap());
+        check(&mut seen, &mut failures, name, "json", status, &p);
+    }
+    let _ = std::fs::remove_dir_all(dir);
+    let hurried = start(|c| c.deadline = std::time::Duration::from_millis(1));
+    let (status, _, p) = post_json(
+        &format!("{}{IP}", hurried.url()),
+        &standing_request(200, Some(10.0)),
+    );
+    check(
+        &mut seen,
+        &mut failures,
+        "a deadline of 1 ms",
+        "json",
+        status,
+        &p,
+    );
+    // One worker, no queue: a request while a long one runs finds the pool full.
+    let busy = start(|c| {
+        c.workers = 1;
+        c.queue = 0;
+        c.max_frames = 100_000;
+        c.body_limit = 64 * 1024 * 1024;
+    });
+    let url = format!("{}{IP}", busy.url());
+    let long = standing_request(3000, Some(10.0));
+    let slow = {
+        let url = url.clone();
+        std::thread::spawn(move || post_json(&url, &long).0)
+    };
+    let mut overloaded = None;
+    for _ in 0..400 {
+        let (status, _, p) = post_json(&url, &base());
+        if status == 503 {
+            overloaded = Some((status, p));
+            break;
+        }
+        if slow.is_finished() {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    let _ = slow.join();
+    match overloaded {
+        Some((status, p)) => check(
+            &mut seen,
+            &mut failures,
+            "the pool full",
+            "json",
+            status,
+            &p,
+        ),
+        None => failures.push("the pool was never full: no overloaded problem".into()),
+    }
+
+    // Every kind provoked, or listed with why it cannot be.
+    let kinds = problem_kinds();
+    for (k, why) in NOT_OVER_HTTP.iter().chain(NOT_PROVOKED) {
+        assert!(kinds.contains(k), "{k} ({why}) is not a problem kind");
+        if seen.contains_key(*k) {
+            failures.push(format!(
+                "{k} is listed as not provoked, but was: drop it from the list"
+            ));
+        }
+    }
+    for k in &kinds {
+        let listed = NOT_OVER_HTTP
+            .iter()
+            .chain(NOT_PROVOKED)
+            .any(|(n, _)| n == k);
+        if !listed && !seen.contains_key(*k) {
+            failures.push(format!("kind {k} was not provoked"));
+        }
+    }
+    for k in seen.keys() {
+        if !kinds.contains(&k.as_str()) {
+            failures.push(format!(
+                "kind {k} was answered but is not in the enumeration"
+            ));
+        }
+    }
+    // The kinds found in request data are found in multipart requests too.
+    for k in [
+        "storage-file",
+        "external-loads-file",
+        "model-xml",
+        "model-invalid",
+        "missing-actuator",
+        "unknown-contact-body",
+        "bad-filter",
+        "bad-option",
+        "bad-interval",
+        "time-out-of-range",
+        "too-few-frames",
+        "invalid-force-element",
+        "invalid-field",
+        "duplicate-key",
+        "invalid-multipart",
+        "unsupported-media-type",
+    ] {
+        if !seen.get(k).is_some_and(|b| b.contains("multipart")) {
+            failures.push(format!("{k} was not provoked by a multipart request"));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// A hint that names an option names the request's field, with the value to send, in a JSON
+/// body and in the multipart options alike (the CLI names its flags: tests/iaa_errors.rs).
+#[test]
+fn hints_name_the_request_fields() {
+    let server = start(|_| {});
+    let url = format!("{}{IP}", server.url());
+    let mut no_side = base();
+    no_side.as_object_mut().unwrap().remove("side");
+    no_side["interval"] = json!({"start_event": "toe-off", "end_event": "heel-strike"});
+    let (s, _, p) = post_json(&url, &no_side);
+    assert_eq!((s, p["pointer"].as_str()), (422, Some("/side")), "{p}");
+    assert_eq!(
+        p["hint"].as_str(),
+        Some(r#"pass "side": "r" or "side": "l""#),
+        "{p}"
+    );
+    let mut degrees = base();
+    degrees["kinematics"]["angle_unit"] = json!("deg");
+    let (s, _, p) = post_json(&url, &degrees);
+    assert_eq!(s, 422, "{p}");
+    assert!(
+        p["hint"]
+            .as_str()
+            .is_some_and(|h| h.contains(r#""angle_unit": "rad""#)),
+        "{p}"
+    );
+    // multipart: the pointer into the options part
+    let mut parts = files();
+    set_part(
+        &mut parts,
+        "options",
+        json!({"model_id": "gaitdecomp-default-23dof", "interval": {"start_event": "toe-off", "end_event": "heel-strike"}}).to_string(),
+    );
+    let (s, _, _, p) = send(
+        &server,
+        &Case {
+            name: "multipart events without a side",
+            method: "POST",
+            path: IP,
+            body: Body::Multipart(parts),
+            status: 422,
+            kind: "missing-input",
+            at: None,
+            detail: &[],
+            hint: true,
+            short: false,
+            challenge: None,
+        },
+    );
+    assert_eq!(
+        (s, p["part"].as_str(), p["pointer"].as_str()),
+        (422, Some("options"), Some("/side")),
+        "{p}"
+    );
+    assert_eq!(
+        p["hint"].as_str(),
+        Some(r#"pass "side": "r" or "side": "l""#)
+    );
 }

@@ -14,6 +14,53 @@ use crate::Error;
 /// Prefix of every problem `type`.
 pub const PROBLEM_TYPE_PREFIX: &str = "urn:gaitdecomp:problem:";
 
+/// The kinds of problem the service finds itself ([`ApiError::kind`], and the kinds of its
+/// [`ApiError::invalid`] checks); with the library's ([`crate::error::KINDS`]) they are every
+/// problem type it can answer ([`problem_kinds`]). A unit test checks the list against this
+/// module's and the request parsers' sources.
+pub const PROBLEM_KINDS: &[&str] = &[
+    "invalid-json",
+    "invalid-field",
+    "duplicate-key",
+    "unknown-model",
+    "not-found",
+    "method-not-allowed",
+    "not-acceptable",
+    "unsupported-media-type",
+    "invalid-query",
+    "invalid-header",
+    "body-too-large",
+    "limit-exceeded",
+    "invalid-multipart",
+    "unauthorized",
+    "invalid-token",
+    "overloaded",
+    "deadline-exceeded",
+    "internal-error",
+    "shutting-down",
+    "bad-forces",
+    "bad-interval",
+    "bad-option",
+    "external-loads-data",
+    "invalid-encoding",
+    "invalid-groups",
+    "invalid-model-reference",
+    "missing-input",
+    "unknown-body",
+    "unknown-coordinate",
+];
+
+/// Every problem type the service can answer: its own kinds and the library's.
+pub fn problem_kinds() -> Vec<&'static str> {
+    let mut all: Vec<&'static str> = PROBLEM_KINDS.to_vec();
+    for k in crate::error::KINDS {
+        if !all.contains(k) {
+            all.push(k);
+        }
+    }
+    all
+}
+
 /// Where in the request a problem is.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Location {
@@ -944,7 +991,55 @@ fn duplicate(pointer: &str, key: &[u8], body: &[u8], at: usize) -> ApiError {
 
 #[cfg(test)]
 mod tests {
-    use super::wire_words;
+    use super::{wire_words, PROBLEM_KINDS};
+
+    /// The string literals after each of `marks` in `text`.
+    fn literals_after(text: &str, marks: &[&str]) -> Vec<String> {
+        let mut out = Vec::new();
+        for m in marks {
+            for (i, _) in text.match_indices(m) {
+                let rest =
+                    text[i + m.len()..].trim_start_matches(|c: char| c == '{' || c.is_whitespace());
+                if let Some(r) = rest.strip_prefix('"') {
+                    out.push(r[..r.find('"').unwrap()].to_string());
+                }
+            }
+        }
+        out
+    }
+
+    /// Every kind the service's sources give a problem is listed, and every listed kind is
+    /// given somewhere.
+    #[test]
+    fn problem_kinds_are_the_sources_kinds() {
+        let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/src/service");
+        let (mut strict, mut any) = (Vec::new(), Vec::new());
+        for e in std::fs::read_dir(dir).unwrap() {
+            let p = e.unwrap().path();
+            let text = std::fs::read_to_string(&p).unwrap();
+            // (this test's own text names the marks)
+            let text = match text.find("#[cfg(test)]") {
+                Some(i) => &text[..i],
+                None => &text,
+            };
+            strict.extend(literals_after(text, &["ApiError::invalid("]));
+            any.extend(literals_after(text, &["kind: ", "=> ", "| "]));
+        }
+        // the arms of `fn kind`
+        let text = include_str!("error.rs");
+        let start = text.find("pub fn kind(&self)").unwrap();
+        let end = start + text[start..].find("pub fn status").unwrap();
+        strict.extend(literals_after(&text[start..end], &["=> "]));
+        for k in &strict {
+            assert!(PROBLEM_KINDS.contains(&k.as_str()), "{k} is not listed");
+        }
+        for k in PROBLEM_KINDS {
+            assert!(
+                strict.iter().chain(&any).any(|o| o == k),
+                "{k} is listed but never given"
+            );
+        }
+    }
 
     #[test]
     fn rust_types_become_json_types() {

@@ -68,7 +68,7 @@ total = job[0]
 print("the request (pool job)".ljust(64), f"{total:>13,d}  100.0 %")
 for n, what in [c for c in sorted(job[2], reverse=True) if c[0] >= total / 200][:4]:
     print(f"  {name(what):62s} {n:>13,d}  {100 * n / total:5.1f} %")
-analysis = block(r"commands::analyze::analyze \[")
+analysis = block(r"pipeline::analyze::analyze \[")
 if analysis:
     print("  within the analysis:")
     for n, what in [c for c in sorted(analysis[2], reverse=True) if c[0] >= total / 200][:6]:
