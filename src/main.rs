@@ -14,7 +14,7 @@ use gaitdecomp::commands::bench::{self, BenchArgs};
 use gaitdecomp::commands::evaluate::{self, EvaluateArgs};
 use gaitdecomp::commands::iaa::{self, IaaArgs};
 use gaitdecomp::commands::static_optimization::{self, StaticOptimizationArgs};
-use gaitdecomp::pipeline::{IaaOptions, Interval, PositionsOptions};
+use gaitdecomp::pipeline::{IaaOptions, Interval, PositionsOptions, Progress};
 use gaitdecomp::report::html;
 use gaitdecomp::report::json::{self, Layout};
 use gaitdecomp::trial::angle_units::AngleUnit;
@@ -64,6 +64,74 @@ fn write_document(doc: &Document, layout: Layout) -> Result<(), String> {
         std::io::ErrorKind::BrokenPipe => String::new(),
         _ => format!("error: writing the document to stdout: {e}"),
     })
+}
+
+/// A bar of the frames solved, on stderr while an analysis runs, when stderr is a terminal; when
+/// it is not (a file, a pipe, the tests), nothing is drawn and nothing counted.
+struct FramesBar {
+    progress: Progress,
+    stop: std::sync::Arc<std::sync::atomic::AtomicBool>,
+    thread: Option<std::thread::JoinHandle<()>>,
+}
+
+impl FramesBar {
+    fn start() -> FramesBar {
+        let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+        if !std::io::stderr().is_terminal() {
+            return FramesBar {
+                progress: Progress::default(),
+                stop,
+                thread: None,
+            };
+        }
+        let progress = Progress::counting();
+        let (p, s) = (progress.clone(), stop.clone());
+        let thread = std::thread::spawn(move || {
+            use std::sync::atomic::Ordering;
+            // drawn once frames are being solved (not while the files are read)
+            let mut bar: Option<indicatif::ProgressBar> = None;
+            while !s.load(Ordering::Relaxed) {
+                let (done, total) = p.get();
+                if total > 0 {
+                    let b = bar.get_or_insert_with(|| {
+                        let b = indicatif::ProgressBar::new(total as u64);
+                        if let Ok(style) = indicatif::ProgressStyle::with_template(
+                            "{bar:40} {pos}/{len} frames, {elapsed}",
+                        ) {
+                            b.set_style(style);
+                        }
+                        b
+                    });
+                    b.set_length(total as u64);
+                    b.set_position(done as u64);
+                }
+                std::thread::sleep(std::time::Duration::from_millis(100));
+            }
+            if let Some(b) = bar {
+                b.finish_and_clear();
+            }
+        });
+        FramesBar {
+            progress,
+            stop,
+            thread: Some(thread),
+        }
+    }
+
+    /// Where the analysis counts its frames.
+    fn progress(&self) -> Progress {
+        self.progress.clone()
+    }
+}
+
+/// The bar is cleared before anything else is written to stderr.
+impl Drop for FramesBar {
+    fn drop(&mut self) {
+        self.stop.store(true, std::sync::atomic::Ordering::Relaxed);
+        if let Some(t) = self.thread.take() {
+            let _ = t.join();
+        }
+    }
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -169,6 +237,7 @@ impl IaaFlags {
                 times: self.times,
                 joint_moments: self.joint_moments,
                 angles: angle_unit(self.angles),
+                progress: Progress::default(),
             },
         }
     }
@@ -574,7 +643,12 @@ fn main() -> ExitCode {
         })
         .map(|(d, w)| (Document::Evaluate(Box::new(d)), w)),
         Command::Iaa { iaa, threads } => {
-            iaa::run(&iaa.into_args(), threads).map(|(o, w)| (Document::Iaa(Box::new(o)), w))
+            let bar = FramesBar::start();
+            let mut args = iaa.into_args();
+            args.options.progress = bar.progress();
+            let out = iaa::run(&args, threads);
+            drop(bar);
+            out.map(|(o, w)| (Document::Iaa(Box::new(o)), w))
         }
         Command::Analyze {
             iaa,
@@ -638,7 +712,12 @@ fn main() -> ExitCode {
                     (true, true) => analyze::SeriesKept::Reconstruction,
                     (true, false) => analyze::SeriesKept::None,
                 };
-                let (o, inputs) = analyze::run_keeping_inputs(&args, kept)?;
+                let bar = FramesBar::start();
+                let mut args = args;
+                args.iaa.options.progress = bar.progress();
+                let out = analyze::run_keeping_inputs(&args, kept);
+                drop(bar);
+                let (o, inputs) = out?;
                 eprint!("{}", o.summary);
                 let mut doc = o.document;
                 if let Some(path) = &report {

@@ -440,16 +440,20 @@ pub fn analyze_keeping(
 
     // The actuator analysis (with the trial's forces) and the joint-moment one, run together:
     // they solve the same equations of motion at the same frames.
-    let actuator_problem = forces
+    let mut actuator_problem = forces
         .map(|f| problem_for_rows(inputs, chosen.rows.clone(), Some(f), false))
         .transpose()?;
-    let jm_problem = problem_sharing_loads(
+    let mut jm_problem = problem_sharing_loads(
         inputs,
         chosen.rows.clone(),
         None,
         true,
         actuator_problem.as_ref(),
     )?;
+    // (the frames both runs solve together are counted once)
+    for p in actuator_problem.iter_mut().chain([&mut jm_problem]) {
+        p.progress = iaa.progress.clone();
+    }
     let (actuator_run, jm_run) = match &actuator_problem {
         Some(p) => {
             let (run, jm) = run_problems_parallel(p, &jm_problem, args.threads)?;

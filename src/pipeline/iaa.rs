@@ -15,6 +15,7 @@ use crate::io::storage::Storage;
 use crate::model::{Force, ForceElement, Model};
 use crate::pipeline::inputs::TrialInputs;
 use crate::pipeline::options::IaaOptions;
+use crate::pipeline::progress::Progress;
 pub use crate::report::iaa::IaaDocument;
 use crate::trial::{ActuatorForces, AppliedLoad, Kinematics, LoadSplines};
 
@@ -34,6 +35,8 @@ pub struct IaaProblem {
     pub rows: Vec<usize>,
     pub joint_moments: bool,
     pub warnings: Vec<String>,
+    /// Where its runs count the frames they solve.
+    pub progress: Progress,
 }
 
 /// Per-frame results with the frame's inputs as used.
@@ -195,6 +198,7 @@ pub fn problem_sharing_loads(
         rows,
         joint_moments,
         warnings,
+        progress: Progress::default(),
     };
     if joint_moments {
         problem.forces.values = inverse_dynamics_with_loads(&problem)
@@ -369,6 +373,7 @@ fn solve_range(problem: &IaaProblem, frames: &FrameQueue) -> Result<RangeOut, Fr
             i,
             solve_frame(problem, &mut solver, loads, i, None).map_err(|e| (i, e))?,
         ));
+        frames.solved();
     }
     Ok((contributor_names(&solver), out))
 }
@@ -403,6 +408,7 @@ fn solve_range_pair(
         let frame_b =
             solve_frame(b, &mut sb, loads_b, i, same_state.then_some(&sa)).map_err(|e| (i, e))?;
         fb.push((i, frame_b));
+        frames.solved();
     }
     Ok(((contributor_names(&sa), fa), (contributor_names(&sb), fb)))
 }
@@ -413,19 +419,28 @@ fn solve_range_pair(
 struct FrameQueue {
     next: std::sync::atomic::AtomicUsize,
     n: usize,
+    /// Where the frames solved are counted.
+    progress: Progress,
 }
 
 impl FrameQueue {
-    fn new(n: usize) -> Self {
+    fn new(n: usize, progress: Progress) -> Self {
+        progress.add_frames(n);
         FrameQueue {
             next: std::sync::atomic::AtomicUsize::new(0),
             n,
+            progress,
         }
     }
 
     fn next(&self) -> Option<usize> {
         let i = self.next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
         (i < self.n).then_some(i)
+    }
+
+    /// A frame handed out is solved.
+    fn solved(&self) {
+        self.progress.frame_done();
     }
 }
 
@@ -440,10 +455,11 @@ type FrameError = (usize, Error);
 fn in_threads<T: Send>(
     n: usize,
     threads: usize,
+    progress: &Progress,
     solve: impl Fn(&FrameQueue) -> Result<T, FrameError> + Sync,
 ) -> Result<Vec<T>, Error> {
     let threads = threads.clamp(1, n.max(1));
-    let queue = FrameQueue::new(n);
+    let queue = FrameQueue::new(n, progress.clone());
     if threads == 1 {
         return solve(&queue).map(|t| vec![t]).map_err(|(_, e)| e);
     }
@@ -518,7 +534,7 @@ pub fn run_problem(problem: &IaaProblem) -> Result<IaaRun, Error> {
 /// and workspace; the model is shared). Results are in frame order whatever the thread count.
 pub fn run_problem_parallel(problem: &IaaProblem, threads: usize) -> Result<IaaRun, Error> {
     let n = problem.rows.len();
-    let parts = in_threads(n, threads, |r| solve_range(problem, r))?;
+    let parts = in_threads(n, threads, &problem.progress, |r| solve_range(problem, r))?;
     Ok(collect_run(parts, n))
 }
 
@@ -538,7 +554,7 @@ pub fn run_problems_parallel(
             run_problem_parallel(b, threads)?,
         ));
     }
-    let parts = in_threads(n, threads, |r| solve_range_pair(a, b, r))?;
+    let parts = in_threads(n, threads, &a.progress, |r| solve_range_pair(a, b, r))?;
     let (pa, pb): (Vec<RangeOut>, Vec<RangeOut>) = parts.into_iter().unzip();
     Ok((collect_run(pa, n), collect_run(pb, n)))
 }
@@ -611,6 +627,7 @@ pub fn iaa_problem(
     let forces_used = forces.or(estimated.as_ref().map(|e| &e.storage));
     let mut problem = problem_for_rows(inputs, rows, forces_used, options.joint_moments)?;
     problem.warnings.extend(cut);
+    problem.progress = options.progress.clone();
     let report = estimated.map(|e| {
         problem.warnings.extend(e.warnings);
         e.report

@@ -7,13 +7,16 @@
 //! * `field.rs` — the options as error locations and in hints, named by each surface;
 //! * `inputs.rs` — a trial's inputs mapped onto the model (locks, contact settings);
 //! * `iaa.rs` — rows, the IAA problem, its run over the frames on threads;
-//! * `analyze.rs` — the induced position analysis and its document.
+//! * `analyze.rs` — the induced position analysis and its document;
+//! * `progress.rs` — frames solved so far, for a caller that shows it.
 
 pub mod analyze;
 pub mod field;
 pub mod iaa;
 pub mod inputs;
 pub mod options;
+pub mod progress;
 
 pub use inputs::TrialInputs;
 pub use options::{IaaOptions, Interval, PositionsOptions};
+pub use progress::Progress;

@@ -7,6 +7,7 @@ use crate::analysis::groups::Side;
 use crate::analysis::integration::Integration;
 use crate::analysis::{ContactModel, SwitchRule};
 use crate::error::{Field, InputError, Setting};
+use crate::pipeline::progress::Progress;
 use crate::trial::angle_units::AngleUnit;
 
 /// The options of an induced acceleration analysis (and of the trial inputs every analysis
@@ -38,6 +39,8 @@ pub struct IaaOptions {
     /// The unit of the rotational columns, overriding the files' headers (checked against the
     /// data).
     pub angles: Option<AngleUnit>,
+    /// Where the runs count the frames they solve (default: nowhere).
+    pub progress: Progress,
 }
 
 impl Default for IaaOptions {
@@ -55,6 +58,7 @@ impl Default for IaaOptions {
             times: vec![],
             joint_moments: false,
             angles: None,
+            progress: Progress::default(),
         }
     }
 }
