@@ -243,9 +243,9 @@ impl IaaFlags {
     }
 }
 
-/// The filter cutoff flags default to (the options' default; the filter is on by default).
+/// The cutoff `--filter-hz` defaults to (the options' default; `--no-filter` turns it off).
 fn default_filter_hz() -> f64 {
-    IaaOptions::default().filter_hz.unwrap_or(6.0)
+    gaitdecomp::pipeline::options::DEFAULT_FILTER_HZ
 }
 
 #[derive(Clone, Copy, ValueEnum)]

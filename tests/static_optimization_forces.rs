@@ -67,7 +67,7 @@ fn both(iaa: IaaArgs, interval: Interval, side: Side, scratch: &Path) -> (Value,
             forces: None,
             options: IaaOptions {
                 estimate_forces: true,
-                ..IaaOptions::default()
+                ..iaa.options.clone()
             },
             ..iaa.clone()
         },
@@ -94,7 +94,7 @@ fn both(iaa: IaaArgs, interval: Interval, side: Side, scratch: &Path) -> (Value,
             forces: Some(file),
             options: IaaOptions {
                 estimate_forces: false,
-                ..IaaOptions::default()
+                ..iaa.options.clone()
             },
             ..iaa
         },

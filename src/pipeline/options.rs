@@ -10,6 +10,10 @@ use crate::error::{Field, InputError, Setting};
 use crate::pipeline::progress::Progress;
 use crate::trial::angle_units::AngleUnit;
 
+/// The low-pass cutoff (Hz) on q when u and u̇ are derived from it, unless a caller chooses
+/// another or none.
+pub const DEFAULT_FILTER_HZ: f64 = 6.0;
+
 /// The options of an induced acceleration analysis (and of the trial inputs every analysis
 /// builds: filter, angle unit, contact).
 #[derive(Debug, Clone, PartialEq)]
@@ -46,7 +50,7 @@ pub struct IaaOptions {
 impl Default for IaaOptions {
     fn default() -> Self {
         IaaOptions {
-            filter_hz: Some(6.0),
+            filter_hz: Some(DEFAULT_FILTER_HZ),
             estimate_forces: false,
             passive_fiber_force: false,
             contact: ContactModel::Rolling,
