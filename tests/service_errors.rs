@@ -985,23 +985,32 @@ fn every_problem_type_is_worded_for_the_wire() {
     });
     let url = format!("{}{IP}", busy.url());
     let long = standing_request(3000, Some(10.0));
-    let slow = {
-        let url = url.clone();
-        std::thread::spawn(move || post_json(&url, &long).0)
-    };
+    // Whichever of the two finds the worker busy is answered 503: the long one, sent while a
+    // short one runs, or a short one while the long one runs. Tried a few times (it is a race).
     let mut overloaded = None;
-    for _ in 0..400 {
-        let (status, _, p) = post_json(&url, &base());
-        if status == 503 {
-            overloaded = Some((status, p));
+    for _ in 0..5 {
+        let slow = {
+            let (url, long) = (url.clone(), long.clone());
+            std::thread::spawn(move || post_json(&url, &long))
+        };
+        for _ in 0..400 {
+            let (status, _, p) = post_json(&url, &base());
+            if status == 503 {
+                overloaded = Some((status, p));
+                break;
+            }
+            if slow.is_finished() {
+                break;
+            }
+            std::thread::sleep(std::time::Duration::from_millis(2));
+        }
+        if let Ok((503, _, p)) = slow.join() {
+            overloaded = overloaded.or(Some((503, p)));
+        }
+        if overloaded.is_some() {
             break;
         }
-        if slow.is_finished() {
-            break;
-        }
-        std::thread::sleep(std::time::Duration::from_millis(5));
     }
-    let _ = slow.join();
     match overloaded {
         Some((status, p)) => check(
             &mut seen,
