@@ -9,6 +9,7 @@ use gaitdecomp::analysis::integration::Integration;
 use gaitdecomp::analysis::ContactModel;
 use gaitdecomp::commands::analyze::{run, AnalyzeArgs, Interval};
 use gaitdecomp::commands::iaa::IaaArgs;
+use gaitdecomp::pipeline::{IaaOptions, PositionsOptions};
 
 use crate::support::{post_json, start};
 
@@ -35,14 +36,19 @@ fn fixture_args() -> AnalyzeArgs {
             accelerations: Some(d.join("swing_Kinematics_dudt.sto")),
             forces: Some(d.join("swing_Actuation_force.sto")),
             external_loads: d.join("swing_grf.xml"),
-            contact: ContactModel::Weld,
-            contact_bodies: vec!["calcn_l".into()],
-            ..IaaArgs::default()
+            options: IaaOptions {
+                contact: ContactModel::Weld,
+                contact_bodies: vec!["calcn_l".into()],
+                ..IaaOptions::default()
+            },
         },
-        side: Some(Side::Right),
-        integration: Integration::CubicSpline,
-        threads: 2,
-        ..AnalyzeArgs::default()
+        groups: None,
+        options: PositionsOptions {
+            side: Some(Side::Right),
+            integration: Integration::CubicSpline,
+            threads: 2,
+            ..PositionsOptions::default()
+        },
     }
 }
 
@@ -72,7 +78,7 @@ fn fixture_request_through_the_service_matches_the_files() {
     let g = &doc["grouped_at_t1"]["knee_angle_r"];
     // the files through the CLI path, same interval
     let mut args = fixture_args();
-    args.interval = Interval::Explicit {
+    args.options.interval = Interval::Explicit {
         from: Some(0.0),
         to: Some(req["interval"]["to_s"].as_f64().unwrap()),
     };
