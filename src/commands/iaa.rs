@@ -4,12 +4,10 @@
 
 use std::path::PathBuf;
 
-
 use crate::commands::evaluate::load_model;
 use crate::error::{Error, Field, InputError};
 use crate::io::external_loads::ExternalLoads;
 use crate::io::storage::Storage;
-use crate::report::static_optimization::ForcesReport;
 pub use crate::pipeline::iaa::{
     inverse_dynamics_with_loads, joint_moment_model, problem_for_rows, problem_sharing_loads,
     run_problem, run_problem_parallel, run_problems_parallel, select_rows, IaaDocument, IaaOutput,
@@ -17,6 +15,7 @@ pub use crate::pipeline::iaa::{
 };
 pub use crate::pipeline::options::IaaOptions;
 pub use crate::pipeline::TrialInputs;
+use crate::report::static_optimization::ForcesReport;
 
 /// Inputs of `iaa`: the files, and the options.
 #[derive(Debug, Clone, Default)]

@@ -4,8 +4,8 @@
 
 use std::sync::Arc;
 
-use nalgebra::DVector;
 use crate::report::static_optimization::ForcesReport;
+use nalgebra::DVector;
 
 use crate::analysis::generalized_forces::external_load_force;
 use crate::analysis::{ContactSettings, IaaFrame, IaaFrameInput, IaaSolver};
