@@ -366,3 +366,87 @@ fn rajagopal2016_knee_summary_says_flexion_and_extension_in_words() {
         .lines()
         .any(|l| l.contains("vasti (swing)") && l.contains("(extension)")));
 }
+
+/// Why the Rajagopal swing does not reconstruct (its knee residual is +79.5°): its actuator
+/// forces are synthetic (../shared/opensim/README.md: sinusoids of 5–20 % of Fmax), so the
+/// accelerations they induce are not the measured ones. The residual breakdown splits that part
+/// through the net-joint-moment decomposition of the same frames (inverse-dynamics moments,
+/// dynamically consistent by construction): the forces' share is nearly all of it, the rolling
+/// contact's (the left stance foot's point at the centre of pressure slides 17–38 mm/s and the
+/// foot turns 19–32°/s about the vertical in these kinematics) a fraction of a degree at the
+/// swing knee and ~2.3° at the stance ankle, and q, u, u̇ agree with each other to 0.006°.
+#[test]
+fn rajagopal2016_residual_is_the_synthetic_forces_not_the_contact_or_the_kinematics() {
+    let Some(shared) = common::shared_dir() else {
+        return;
+    };
+    let doc = analyze(
+        &shared,
+        &Trial {
+            dir: "rajagopal2016_walk",
+            model: "Rajagopal2016.osim",
+            prefix: "rajagopal2016_walk",
+            grf: "grf_walk.xml",
+            actuators: None,
+            side: Side::Right,
+            stride: 1,
+            stale_two_wrap: &["gasmed_l"],
+        },
+    );
+    assert_eq!(doc["reconstruction_check"]["valid"], false);
+    let names: Vec<&str> = doc["coordinates"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c.as_str().unwrap())
+        .collect();
+    let b = &doc["residual_breakdown_at_t1"];
+    let split = &b["total_vs_measured_udot_split"];
+    assert_eq!(split["same_contact_sets"], true, "{split}");
+    let (tm, forces, contact) = (
+        vec(&b["total_vs_measured_udot"]),
+        vec(&split["actuators_vs_joint_moments"]),
+        vec(&split["joint_moments_vs_measured_udot"]),
+    );
+    let jm = vec(
+        &doc["joint_moment_decomposition"]["residual_breakdown_at_t1"]["total_vs_measured_udot"],
+    );
+    for k in 0..names.len() {
+        // an identity: the two parts are the whole, the second the moments' own
+        assert!(
+            (forces[k] + contact[k] - tm[k]).abs() <= 1e-9 * (1.0 + tm[k].abs()),
+            "{}",
+            names[k]
+        );
+        assert!((contact[k] - jm[k]).abs() <= 1e-9, "{}", names[k]);
+    }
+    assert!(doc["joint_moment_decomposition"]
+        .get("residual_breakdown_at_t1")
+        .and_then(|b| b.get("total_vs_measured_udot_split"))
+        .is_none());
+    let at = |name: &str| names.iter().position(|c| *c == name).unwrap();
+    let residual = vec(&doc["at_t1"]["residual"]);
+    let integration = vec(&b["integration_of_measured_udot_vs_observed"]);
+    let knee = at("knee_angle_r");
+    assert!((residual[knee] - 79.53).abs() < 0.01, "{}", residual[knee]);
+    assert!((forces[knee] + 79.36).abs() < 0.01, "{}", forces[knee]);
+    assert!((contact[knee] + 0.163).abs() < 0.001, "{}", contact[knee]);
+    assert!(integration[knee].abs() < 0.01, "{}", integration[knee]);
+    for c in ["hip_flexion_r", "knee_angle_r", "ankle_angle_r"] {
+        let k = at(c);
+        assert!(
+            forces[k].abs() > 100.0 * contact[k].abs(),
+            "{c}: {} vs {}",
+            forces[k],
+            contact[k]
+        );
+        assert!(contact[k].abs() < 1.0, "{c}: {}", contact[k]);
+    }
+    // the stance foot's contact leaves more at the stance ankle, still a few degrees
+    let ankle_l = at("ankle_angle_l");
+    assert!(
+        (contact[ankle_l] + 2.28).abs() < 0.01,
+        "{}",
+        contact[ankle_l]
+    );
+}

@@ -250,6 +250,27 @@ impl Decomposition {
         }
     }
 
+    /// This (actuator) decomposition's total − measured split by the net-joint-moment
+    /// decomposition `jm` of the same frames: (total − total_jm) + (total_jm − measured).
+    fn split_by_moments(&self, jm: &Decomposition) -> TotalSplit {
+        let nq = self.total_di.len();
+        let (a, b) = (&self.run.frames, &jm.run.frames);
+        let same_contact_sets = a.len() == b.len()
+            && a.iter().zip(b).all(|(x, y)| {
+                x.feet.len() == y.feet.len()
+                    && x.feet
+                        .iter()
+                        .zip(&y.feet)
+                        .all(|(f, g)| f.active == g.active && f.equations == g.equations)
+            });
+        TotalSplit {
+            actuators_vs_joint_moments: (0..nq).map(|k| self.total_di[k] - jm.total_di[k]).collect(),
+            joint_moments_vs_measured_udot: (0..nq).map(|k| jm.total_di[k] - self.meas[k]).collect(),
+            same_contact_sets,
+            note: "total_vs_measured_udot = actuators_vs_joint_moments + joint_moments_vs_measured_udot. joint_moments_vs_measured_udot is the net-joint-moment decomposition's total - measured: its moments are inverse dynamics of the measured motion with the measured loads, so what remains is the contact model's (the measured motion and ground reaction not satisfying the enforced contact equations, e.g. a foot that slides or turns); 0 without a contact model. actuators_vs_joint_moments is the actuator forces not producing the inverse-dynamics moments (the forces not dynamically consistent with the kinematics and loads). Exact as a sum; its reading holds when same_contact_sets (both analyses enforced the same contact equations at every frame)",
+        }
+    }
+
     /// `{contributor: value(c)}`
     fn by_contributor<'s, V: Serialize + 's>(
         &'s self,
@@ -262,11 +283,15 @@ impl Decomposition {
         }
     }
 
-    /// The decomposition's entries, `reconstruction_check` last when `with_check`.
+    /// The decomposition's entries, `reconstruction_check` last when `with_check`. `moments`:
+    /// the net-joint-moment decomposition of the same frames, given with the actuators' one,
+    /// whose `total_vs_measured_udot` its residual breakdown then splits in two
+    /// (`total_vs_measured_udot_split`).
     pub fn write_entries<M: SerializeMap>(
         &self,
         d: &mut M,
         with_check: bool,
+        moments: Option<&Decomposition>,
     ) -> Result<(), M::Error> {
         let m = self.model();
         let ip = &self.ip;
@@ -303,6 +328,7 @@ impl Decomposition {
                     .map(|k| self.obs[k] - self.init[k] - self.meas[k])
                     .collect(),
                 note: "observed - sum = -(superposition) - (total_vs_measured_udot) + (integration_of_measured_udot_vs_observed)",
+                total_vs_measured_udot_split: moments.map(|jm| self.split_by_moments(jm)),
             },
         )?;
         let all_series = self.options.series == SeriesKept::All;
@@ -425,7 +451,7 @@ struct Whole<'a>(&'a Decomposition);
 impl Serialize for Whole<'_> {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         let mut d = s.serialize_map(None)?;
-        self.0.write_entries(&mut d, true)?;
+        self.0.write_entries(&mut d, true, None)?;
         d.end()
     }
 }
@@ -458,6 +484,20 @@ struct ResidualBreakdown {
     superposition: Vec<f64>,
     total_vs_measured_udot: Vec<f64>,
     integration_of_measured_udot_vs_observed: Vec<f64>,
+    note: &'static str,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    total_vs_measured_udot_split: Option<TotalSplit>,
+}
+
+/// The actuators' `total_vs_measured_udot` in two, through the net-joint-moment decomposition of
+/// the same frames, whose moments are inverse dynamics of the measured motion with the measured
+/// loads (dynamically consistent by construction): its own total − measured is what the contact
+/// model leaves; the rest is the actuator forces not producing those moments.
+#[derive(Serialize)]
+struct TotalSplit {
+    actuators_vs_joint_moments: Vec<f64>,
+    joint_moments_vs_measured_udot: Vec<f64>,
+    same_contact_sets: bool,
     note: &'static str,
 }
 
@@ -688,7 +728,8 @@ impl Serialize for AnalyzeDocument {
         )?;
         match &self.actuators {
             Some(a) => {
-                a.decomposition.write_entries(&mut d, false)?;
+                a.decomposition
+                    .write_entries(&mut d, false, Some(&self.joint_moments))?;
                 // (where the check was: see the module's note)
                 d.serialize_entry("warnings", &self.warnings)?;
                 d.serialize_entry("muscle_joints_spanned", &a.muscle_joints_spanned)?;

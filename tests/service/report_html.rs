@@ -484,6 +484,12 @@ fn failed_reconstruction_says_so_first() {
     }
     assert!(para.contains("Why, for knee_angle_r"), "{para}");
     assert!(para.contains("not dynamically consistent"), "{para}");
+    // and that part in two: the forces against the inverse-dynamics moments, the contact model
+    assert!(
+        para.contains("because the actuator forces do not produce the net joint moments")
+            && para.contains("do not satisfy the contact model's equations"),
+        "{para}"
+    );
     // its numbers are the document's too
     check_numbers(&html, &embedded(&html));
 }

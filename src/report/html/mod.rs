@@ -360,6 +360,34 @@ fn check_paragraph(v: &ResultView, ctx: &Context) -> String {
                 1.0,
             );
             let superposition = part(&b.superposition, "superposition", -1.0);
+            if let Some(split) = &b.total_vs_measured_udot_split {
+                // the model-vs-measured part in two: the forces against the inverse-dynamics
+                // moments, and what the contact model leaves with those moments
+                let forces = part(
+                    &split.actuators_vs_joint_moments,
+                    "total_vs_measured_udot_split/actuators_vs_joint_moments",
+                    -1.0,
+                );
+                let contact = part(
+                    &split.joint_moments_vs_measured_udot,
+                    "total_vs_measured_udot_split/joint_moments_vs_measured_udot",
+                    -1.0,
+                );
+                let caveat = if split.same_contact_sets {
+                    ""
+                } else {
+                    " (the two analyses did not enforce the same contact equations at every frame, so this split is only indicative)"
+                };
+                return Some(format!(
+                    " Why, for {}: {} of its residual is the accelerations the model computes differing from the measured accelerations (the inputs are not dynamically consistent): {} because the actuator forces do not produce the net joint moments of the measured motion (inverse dynamics with the measured ground reaction), and {} because the measured motion and ground reaction do not satisfy the contact model's equations (e.g. a foot that slides or turns on the ground; the net-joint-moment decomposition's own part){caveat}; {} is the measured accelerations integrated twice differing from the observed angle (the kinematics' own consistency, and the integration), {} the sum of the contributions differing from their total (superposition).",
+                    esc(name),
+                    model_vs_measured.html(),
+                    forces.html(),
+                    contact.html(),
+                    integration.html(),
+                    superposition.html()
+                ));
+            }
             Some(format!(
                 " Why, for {}: {} of its residual is the accelerations the model computes from the forces and the ground reaction differing from the measured accelerations (the inputs are not dynamically consistent), {} the measured accelerations integrated twice differing from the observed angle (the kinematics' own consistency, and the integration), {} the sum of the contributions differing from their total (superposition).",
                 esc(name),

@@ -123,6 +123,18 @@ pub struct BreakdownView {
     pub superposition: Vec<Num>,
     pub total_vs_measured_udot: Vec<Num>,
     pub integration_of_measured_udot_vs_observed: Vec<Num>,
+    /// The actuators' total − measured in two, through the net-joint-moment decomposition
+    /// (only in the actuators' breakdown).
+    #[serde(default)]
+    pub total_vs_measured_udot_split: Option<TotalSplitView>,
+}
+
+/// `total_vs_measured_udot = actuators_vs_joint_moments + joint_moments_vs_measured_udot`.
+#[derive(Debug, Deserialize)]
+pub struct TotalSplitView {
+    pub actuators_vs_joint_moments: Vec<Num>,
+    pub joint_moments_vs_measured_udot: Vec<Num>,
+    pub same_contact_sets: bool,
 }
 
 #[derive(Debug, Deserialize)]
