@@ -425,50 +425,30 @@ fn multipart_left_swing() {
         .unwrap_or(200);
     let t = shared.join("opensim/trials/gait2354_walk1");
     let read = |p: std::path::PathBuf| std::fs::read(p).unwrap();
+    let trial_files = [
+        ("actuators", "gait2354_CMC_Actuators.xml"),
+        ("kinematics", "subject01_walk1_Kinematics_q.sto"),
+        ("speeds", "subject01_walk1_Kinematics_u.sto"),
+        ("accelerations", "subject01_walk1_Kinematics_dudt.sto"),
+        ("forces", "subject01_walk1_Actuation_force.sto"),
+        ("external_loads", "subject01_walk1_grf.xml"),
+        ("grf", "subject01_walk1_grf.mot"),
+    ];
     let parts = |options: serde_json::Value| {
-        vec![
+        let mut parts = vec![
             ("options", None, options.to_string().into_bytes()),
             (
                 "model",
                 Some("gait2354_subject01.osim"),
                 read(shared.join("opensim/models/gait2354_subject01.osim")),
             ),
-            (
-                "actuators",
-                Some("gait2354_CMC_Actuators.xml"),
-                read(t.join("gait2354_CMC_Actuators.xml")),
-            ),
-            (
-                "kinematics",
-                Some("subject01_walk1_Kinematics_q.sto"),
-                read(t.join("subject01_walk1_Kinematics_q.sto")),
-            ),
-            (
-                "speeds",
-                Some("subject01_walk1_Kinematics_u.sto"),
-                read(t.join("subject01_walk1_Kinematics_u.sto")),
-            ),
-            (
-                "accelerations",
-                Some("subject01_walk1_Kinematics_dudt.sto"),
-                read(t.join("subject01_walk1_Kinematics_dudt.sto")),
-            ),
-            (
-                "forces",
-                Some("subject01_walk1_Actuation_force.sto"),
-                read(t.join("subject01_walk1_Actuation_force.sto")),
-            ),
-            (
-                "external_loads",
-                Some("subject01_walk1_grf.xml"),
-                read(t.join("subject01_walk1_grf.xml")),
-            ),
-            (
-                "grf",
-                Some("subject01_walk1_grf.mot"),
-                read(t.join("subject01_walk1_grf.mot")),
-            ),
-        ]
+        ];
+        parts.extend(
+            trial_files
+                .iter()
+                .map(|&(part, file)| (part, Some(file), read(t.join(file)))),
+        );
+        parts
     };
     let options = json!({"side": "l", "interval": {"start_event": "toe-off", "end_event": "peak-knee-flexion"}});
     let (body, ct) = multipart_body(&parts(options.clone()));
