@@ -331,3 +331,72 @@ fn analyze_unknown_event_pair() {
         &["--events", "toe-off,peak-knee-flexion"],
     );
 }
+
+/// The compact `iaa` document (a file's default) is the pretty one (a terminal's) in compact
+/// form, byte for byte: the two layouts of `report::json` write one document. On the fixture
+/// swing, forces given and estimated by static optimization (the `forces` block after the
+/// frames), and in joint-moment mode.
+#[test]
+fn compact_iaa_document_is_the_pretty_one_compacted() {
+    let d = concat!(env!("CARGO_MANIFEST_DIR"), "/fixtures/trials/default_swing/");
+    let model = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/fixtures/models/gaitdecomp_default_23dof.osim"
+    );
+    let files = |f: &str| format!("{d}{f}");
+    let base: Vec<String> = [
+        "iaa",
+        "--model",
+        model,
+        "--actuators",
+        &files("swing_reserve_actuators.xml"),
+        "--kinematics",
+        &files("swing_Kinematics_q.sto"),
+        "--speeds",
+        &files("swing_Kinematics_u.sto"),
+        "--accelerations",
+        &files("swing_Kinematics_dudt.sto"),
+        "--external-loads",
+        &files("swing_grf.xml"),
+        "--contact",
+        "weld",
+        "--contact-bodies",
+        "calcn_l",
+        "--from",
+        "0.05",
+        "--to",
+        "0.0633",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    let force_file = files("swing_Actuation_force.sto");
+    for extra in [
+        vec!["--forces", force_file.as_str()],
+        vec!["--forces", "static-optimization"],
+        vec!["--joint-moments"],
+    ] {
+        let run = |layout: &str| {
+            let out = Command::new(env!("CARGO_BIN_EXE_gaitdecomp"))
+                .args(&base)
+                .args(&extra)
+                .arg(layout)
+                .output()
+                .unwrap();
+            assert!(
+                out.status.success(),
+                "{extra:?} {layout}: {}",
+                String::from_utf8_lossy(&out.stderr)
+            );
+            String::from_utf8(out.stdout).unwrap()
+        };
+        let compact = run("--compact");
+        let pretty: serde_json::Value = serde_json::from_str(&run("--pretty")).unwrap();
+        assert!(pretty["frames"].as_array().unwrap().len() > 2, "{extra:?}");
+        assert_eq!(
+            compact.trim_end(),
+            serde_json::to_string(&pretty).unwrap(),
+            "{extra:?}"
+        );
+    }
+}
