@@ -338,7 +338,10 @@ fn analyze_unknown_event_pair() {
 /// frames), and in joint-moment mode.
 #[test]
 fn compact_iaa_document_is_the_pretty_one_compacted() {
-    let d = concat!(env!("CARGO_MANIFEST_DIR"), "/fixtures/trials/default_swing/");
+    let d = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/fixtures/trials/default_swing/"
+    );
     let model = concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/fixtures/models/gaitdecomp_default_23dof.osim"
