@@ -25,7 +25,6 @@ fn bench(name: &str, url: &str, req: &serde_json::Value, n_latency: usize) {
 /// The same, answered in `accept` (the HTML report: `text/html`).
 fn bench_accepting(name: &str, url: &str, req: &serde_json::Value, n_latency: usize, accept: &str) {
     let body = serde_json::to_vec(req).unwrap();
-    let (n_throughput, clients) = (2 * n_latency, CLIENTS);
     // With GAITDECOMP_BENCH_BODIES=<dir>, the request bodies are written there instead (for
     // tools/bench/profile_request.sh).
     if let Ok(dir) = std::env::var("GAITDECOMP_BENCH_BODIES") {
@@ -44,13 +43,25 @@ fn bench_accepting(name: &str, url: &str, req: &serde_json::Value, n_latency: us
         println!("wrote {}: {name}", path.display());
         return;
     }
-    let cl = client();
+    bench_body(name, url, &body, "application/json", accept, n_latency);
+}
+
+/// `n` sequential requests of `body` (p50, p99), then `2n` from `CLIENTS` clients at once
+/// (analyses/s); each answered 200 in `accept`. Returns the p50 (ms) and the rate.
+fn bench_body(
+    name: &str,
+    url: &str,
+    body: &[u8],
+    content_type: &str,
+    accept: &str,
+    n: usize,
+) -> (f64, f64) {
     let send = |cl: &reqwest::blocking::Client| {
         let r = cl
             .post(url)
-            .header("content-type", "application/json")
+            .header("content-type", content_type)
             .header("accept", accept)
-            .body(body.clone())
+            .body(body.to_vec())
             .send()
             .unwrap();
         assert_eq!(r.status().as_u16(), 200);
@@ -60,8 +71,9 @@ fn bench_accepting(name: &str, url: &str, req: &serde_json::Value, n_latency: us
             .starts_with(accept));
         r.bytes().unwrap().len()
     };
+    let cl = client();
     let size = send(&cl);
-    let mut lat: Vec<f64> = (0..n_latency)
+    let mut lat: Vec<f64> = (0..n)
         .map(|_| {
             let t = Instant::now();
             send(&cl);
@@ -69,25 +81,49 @@ fn bench_accepting(name: &str, url: &str, req: &serde_json::Value, n_latency: us
         })
         .collect();
     lat.sort_by(f64::total_cmp);
+    let n_throughput = 2 * n;
     let t = Instant::now();
     std::thread::scope(|s| {
-        for _ in 0..clients {
+        for _ in 0..CLIENTS {
             s.spawn(|| {
                 let cl = client();
-                for _ in 0..n_throughput / clients {
+                for _ in 0..n_throughput / CLIENTS {
                     send(&cl);
                 }
             });
         }
     });
-    let rate = (n_throughput / clients * clients) as f64 / t.elapsed().as_secs_f64();
+    let rate = (n_throughput / CLIENTS * CLIENTS) as f64 / t.elapsed().as_secs_f64();
+    let p50 = percentile(&lat, 0.5);
     println!(
-        "{name}: request {} kB, answer {} kB; sequential latency p50 {:.1} ms, p99 {:.1} ms ({n_latency} requests); throughput {rate:.0} analyses/s ({clients} clients, {n_throughput} requests)",
+        "{name}: request {} kB, answer {} kB; sequential latency p50 {p50:.2} ms, p99 {:.2} ms ({n} requests); throughput {rate:.0} analyses/s ({CLIENTS} clients, {n_throughput} requests)",
         body.len() / 1024,
         size / 1024,
-        percentile(&lat, 0.5),
         percentile(&lat, 0.99)
     );
+    (p50, rate)
+}
+
+/// `n` pairs of timed requests (ms), `a` and `b` alternately first (so that both see the same
+/// load on a shared machine): each side's times and the pairs' ratios b/a, sorted.
+fn paired(n: usize, a: impl Fn() -> f64, b: impl Fn() -> f64) -> [Vec<f64>; 3] {
+    let (mut ta, mut tb, mut ratio) = (Vec::new(), Vec::new(), Vec::new());
+    for i in 0..n {
+        let (x, y) = if i % 2 == 0 {
+            let x = a();
+            (x, b())
+        } else {
+            let y = b();
+            (a(), y)
+        };
+        ta.push(x);
+        tb.push(y);
+        ratio.push(y / x);
+    }
+    for v in [&mut ta, &mut tb, &mut ratio] {
+        v.sort_by(f64::total_cmp);
+    }
+    [ta, tb, ratio]
 }
 
 /// The HTML report against the JSON answer of the same request, sent alternately `n` times
@@ -111,23 +147,7 @@ fn bench_report_vs_json(name: &str, url: &str, req: &serde_json::Value, n: usize
     };
     send("application/json");
     send("text/html");
-    let (mut json, mut html, mut ratio) = (Vec::new(), Vec::new(), Vec::new());
-    for i in 0..n {
-        // alternate which goes first
-        let (j, h) = if i % 2 == 0 {
-            let j = send("application/json");
-            (j, send("text/html"))
-        } else {
-            let h = send("text/html");
-            (send("application/json"), h)
-        };
-        json.push(j);
-        html.push(h);
-        ratio.push(h / j);
-    }
-    for v in [&mut json, &mut html, &mut ratio] {
-        v.sort_by(f64::total_cmp);
-    }
+    let [json, html, ratio] = paired(n, || send("application/json"), || send("text/html"));
     println!(
         "{name}: JSON (values at t1) p50 {:.1} ms, HTML report p50 {:.1} ms; HTML/JSON: median of {n} pairs {:.2}× (interquartile {:.2}–{:.2}×)",
         percentile(&json, 0.5),
@@ -362,51 +382,6 @@ fn multipart_body(parts: &[(&str, Option<&str>, Vec<u8>)]) -> (Vec<u8>, String) 
     (body, format!("multipart/form-data; boundary={boundary}"))
 }
 
-/// p50/p99 of `n` sequential requests and the rate of `2n` from `CLIENTS` clients, of one body.
-fn bench_raw(name: &str, url: &str, body: &[u8], content_type: &str, n: usize) -> (f64, f64) {
-    let send = |cl: &reqwest::blocking::Client| {
-        let r = cl
-            .post(url)
-            .header("content-type", content_type)
-            .body(body.to_vec())
-            .send()
-            .unwrap();
-        assert_eq!(r.status().as_u16(), 200);
-        r.bytes().unwrap().len()
-    };
-    let cl = client();
-    let size = send(&cl);
-    let mut lat: Vec<f64> = (0..n)
-        .map(|_| {
-            let t = Instant::now();
-            send(&cl);
-            t.elapsed().as_secs_f64() * 1e3
-        })
-        .collect();
-    lat.sort_by(f64::total_cmp);
-    let n_throughput = 2 * n;
-    let t = Instant::now();
-    std::thread::scope(|s| {
-        for _ in 0..CLIENTS {
-            s.spawn(|| {
-                let cl = client();
-                for _ in 0..n_throughput / CLIENTS {
-                    send(&cl);
-                }
-            });
-        }
-    });
-    let rate = (n_throughput / CLIENTS * CLIENTS) as f64 / t.elapsed().as_secs_f64();
-    let p50 = percentile(&lat, 0.5);
-    println!(
-        "{name}: request {} kB, answer {} kB; sequential latency p50 {p50:.2} ms, p99 {:.2} ms ({n} requests); throughput {rate:.0} analyses/s ({CLIENTS} clients, {n_throughput} requests)",
-        body.len() / 1024,
-        size / 1024,
-        percentile(&lat, 0.99)
-    );
-    (p50, rate)
-}
-
 /// The lab's request of issue #12: gait2354_walk1's own files (the model inline, the CMC
 /// actuators, q/u/u̇, the actuator forces, the ExternalLoads .xml and its .mot) as multipart to
 /// `POST /v1/induced-positions`, the left swing from toe-off to peak knee flexion (found from
@@ -483,11 +458,12 @@ fn multipart_left_swing() {
         json!({"t0_s": method["t0_s"], "t1_s": method["t1_s"], "n_frames": method["n_frames"],
                "request_bytes": body.len()})
     );
-    let (p50, rate) = bench_raw(
+    let (p50, rate) = bench_body(
         "gait2354 left swing, the lab's files as multipart, inline model, values at t1",
         &url,
         &body,
         &ct,
+        "application/json",
         n,
     );
     // With and without the time series, alternated so that both see the same load.
@@ -503,22 +479,7 @@ fn multipart_left_swing() {
         r.bytes().unwrap();
         t.elapsed().as_secs_f64() * 1e3
     };
-    let (mut without, mut with, mut ratio) = (Vec::new(), Vec::new(), Vec::new());
-    for i in 0..n / 2 {
-        let (a, b) = if i % 2 == 0 {
-            let a = send(&body);
-            (a, send(&body_series))
-        } else {
-            let b = send(&body_series);
-            (send(&body), b)
-        };
-        without.push(a);
-        with.push(b);
-        ratio.push(b / a);
-    }
-    for v in [&mut without, &mut with, &mut ratio] {
-        v.sort_by(f64::total_cmp);
-    }
+    let [without, with, ratio] = paired(n / 2, || send(&body), || send(&body_series));
     println!(
         "the same with time_series: p50 {:.2} ms against {:.2} ms without; with/without: median of {} pairs {:.2}× (interquartile {:.2}–{:.2}×)",
         percentile(&with, 0.5),
