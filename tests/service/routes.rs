@@ -1113,30 +1113,24 @@ fn answers_are_compressed_when_the_client_accepts_gzip() {
     assert_eq!(p["status"], 404);
 }
 
-/// The CLI and the service, given the same files, write the same document: every key, value
-/// and warning, in the same order (the service's only addition is `computed_by`), as JSON and
-/// as multipart, with and without the time series.
+/// The CLI and the service, given the same files (the service's as multipart parts), write the
+/// same document: every key, value and warning, in the same order (the service's only addition
+/// is `computed_by`), with and without the time series.
 #[test]
 fn cli_and_service_write_the_same_document_for_the_same_files() {
     let Some(shared) = common::shared_dir() else {
         return;
     };
-    let t = shared.join("opensim/trials/gait2354_walk1");
-    let model = shared.join("opensim/models/gait2354_subject01.osim");
-    let act = t.join("gait2354_CMC_Actuators.xml");
-    let files = TrialFiles {
-        dir: t.clone(),
-        model: model.clone(),
-        q: t.join("subject01_walk1_Kinematics_q.sto"),
-        u: t.join("subject01_walk1_Kinematics_u.sto"),
-        udot: t.join("subject01_walk1_Kinematics_dudt.sto"),
-        forces: Some(t.join("subject01_walk1_Actuation_force.sto")),
-        grf_xml: t.join("subject01_walk1_grf.xml"),
-        grf_mot: t.join("subject01_walk1_grf.mot"),
-    };
+    let files = TrialFiles::shared(
+        &shared,
+        "gait2354_walk1",
+        "gait2354_subject01.osim",
+        "subject01_walk1",
+        "subject01_walk1_grf",
+    );
+    let act = files.dir.join("gait2354_CMC_Actuators.xml");
     let server = start(|_| {});
     let url = format!("{}/v1/induced-positions", server.url());
-    let read = |p: &std::path::Path| std::fs::read_to_string(p).unwrap();
     for series in [false, true] {
         let mut flags = vec![
             "--actuators",
@@ -1152,19 +1146,7 @@ fn cli_and_service_write_the_same_document_for_the_same_files() {
         let cli = cli_on_files("analyze", &files, &flags);
         let options = json!({"side": "l", "time_series": series,
                              "interval": {"start_event": "toe-off", "end_event": "peak-knee-flexion"}});
-        let form = Form::new()
-            .part("options", Part::text(options.to_string()))
-            .part(
-                "model",
-                Part::text(read(&model)).file_name("gait2354_subject01.osim"),
-            )
-            .part("actuators", Part::text(read(&act)))
-            .part("kinematics", Part::text(read(&files.q)))
-            .part("speeds", Part::text(read(&files.u)))
-            .part("accelerations", Part::text(read(&files.udot)))
-            .part("forces", Part::text(read(files.forces.as_ref().unwrap())))
-            .part("external_loads", Part::text(read(&files.grf_xml)))
-            .part("grf", Part::text(read(&files.grf_mot)));
+        let form = trial_form(&options, &files, Some(&act), true, true, true);
         let (s, _, mut mp) = answer(client().post(&url).multipart(form).send().unwrap());
         assert_eq!(s, 200, "{mp}");
         assert!(mp.as_object_mut().unwrap().remove("computed_by").is_some());
