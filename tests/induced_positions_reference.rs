@@ -26,6 +26,18 @@ struct Trial {
     stale_two_wrap: &'static [&'static str],
 }
 
+/// The Rajagopal2016 walk's right swing, toe-off to the maximum of knee_angle_r.
+const RAJAGOPAL_RIGHT_SWING: Trial = Trial {
+    dir: "rajagopal2016_walk",
+    model: "Rajagopal2016.osim",
+    prefix: "rajagopal2016_walk",
+    grf: "grf_walk.xml",
+    actuators: None,
+    side: Side::Right,
+    stride: 1,
+    stale_two_wrap: &["gasmed_l"],
+};
+
 fn analyze(shared: &Path, t: &Trial) -> Value {
     analyze_with_summary(shared, t).0
 }
@@ -300,16 +312,7 @@ fn gait10dof_right_swing_matches_the_reference() {
 /// right swing, toe-off to the *maximum* of knee_angle_r.
 #[test]
 fn rajagopal2016_right_swing_matches_the_reference() {
-    check(&Trial {
-        dir: "rajagopal2016_walk",
-        model: "Rajagopal2016.osim",
-        prefix: "rajagopal2016_walk",
-        grf: "grf_walk.xml",
-        actuators: None,
-        side: Side::Right,
-        stride: 1,
-        stale_two_wrap: &["gasmed_l"],
-    });
+    check(&RAJAGOPAL_RIGHT_SWING);
 }
 
 /// The knee summary of the Rajagopal swing names each term's movement by the model's own sign
@@ -319,19 +322,7 @@ fn rajagopal2016_knee_summary_says_flexion_and_extension_in_words() {
     let Some(shared) = common::shared_dir() else {
         return;
     };
-    let (doc, summary) = analyze_with_summary(
-        &shared,
-        &Trial {
-            dir: "rajagopal2016_walk",
-            model: "Rajagopal2016.osim",
-            prefix: "rajagopal2016_walk",
-            grf: "grf_walk.xml",
-            actuators: None,
-            side: Side::Right,
-            stride: 1,
-            stale_two_wrap: &["gasmed_l"],
-        },
-    );
+    let (doc, summary) = analyze_with_summary(&shared, &RAJAGOPAL_RIGHT_SWING);
     println!("{summary}");
     assert!(
         summary.contains("in this model knee flexion is positive knee_angle_r"),
@@ -383,19 +374,7 @@ fn rajagopal2016_residual_is_the_synthetic_forces_not_the_contact_or_the_kinemat
     let Some(shared) = common::shared_dir() else {
         return;
     };
-    let doc = analyze(
-        &shared,
-        &Trial {
-            dir: "rajagopal2016_walk",
-            model: "Rajagopal2016.osim",
-            prefix: "rajagopal2016_walk",
-            grf: "grf_walk.xml",
-            actuators: None,
-            side: Side::Right,
-            stride: 1,
-            stale_two_wrap: &["gasmed_l"],
-        },
-    );
+    let doc = analyze(&shared, &RAJAGOPAL_RIGHT_SWING);
     assert_eq!(doc["reconstruction_check"]["valid"], false);
     let names: Vec<&str> = doc["coordinates"]
         .as_array()
