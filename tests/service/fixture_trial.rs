@@ -2,55 +2,10 @@
 //! `tests/fixture_trial.rs`): the JSON request committed beside the trial gives the decomposition
 //! the OpenSim files give through the CLI path.
 
-use std::path::PathBuf;
+use gaitdecomp::commands::analyze::{run, Interval};
 
-use gaitdecomp::analysis::groups::Side;
-use gaitdecomp::analysis::integration::Integration;
-use gaitdecomp::analysis::ContactModel;
-use gaitdecomp::commands::analyze::{run, AnalyzeArgs, Interval};
-use gaitdecomp::commands::iaa::IaaArgs;
-use gaitdecomp::pipeline::{IaaOptions, PositionsOptions};
-
+use crate::common::fixture::{analysis as fixture_args, dir};
 use crate::support::{post_json, start};
-
-fn dir() -> PathBuf {
-    PathBuf::from(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/fixtures/trials/default_swing"
-    ))
-}
-
-/// The fixture's files as `tests/fixture_trial.rs` analyses them (weld on the stance foot, the
-/// right swing, cubic spline: what `request.json` asks).
-fn fixture_args() -> AnalyzeArgs {
-    let d = dir();
-    AnalyzeArgs {
-        iaa: IaaArgs {
-            model: PathBuf::from(concat!(
-                env!("CARGO_MANIFEST_DIR"),
-                "/fixtures/models/gaitdecomp_default_23dof.osim"
-            )),
-            actuators: Some(d.join("swing_reserve_actuators.xml")),
-            kinematics: d.join("swing_Kinematics_q.sto"),
-            speeds: Some(d.join("swing_Kinematics_u.sto")),
-            accelerations: Some(d.join("swing_Kinematics_dudt.sto")),
-            forces: Some(d.join("swing_Actuation_force.sto")),
-            external_loads: d.join("swing_grf.xml"),
-            options: IaaOptions {
-                contact: ContactModel::Weld,
-                contact_bodies: vec!["calcn_l".into()],
-                ..IaaOptions::default()
-            },
-        },
-        groups: None,
-        options: PositionsOptions {
-            side: Some(Side::Right),
-            integration: Integration::CubicSpline,
-            threads: 2,
-            ..PositionsOptions::default()
-        },
-    }
-}
 
 /// The same trial through the service's JSON: the request in `request.json` gives the same
 /// decomposition as the OpenSim files through the CLI path.
