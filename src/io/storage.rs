@@ -222,21 +222,12 @@ fn split_fields(line: &str) -> (Vec<&str>, Option<usize>) {
     (fields, empty)
 }
 
-/// [`split_fields`] into a buffer the caller reuses from row to row (a trial's files have
-/// tens of thousands of fields: no allocation per row).
+/// [`split_fields`] into a buffer the caller reuses from row to row (no allocation per row of
+/// the rows [`plain_row`] leaves to the general path).
 fn split_fields_into<'a>(line: &'a str, fields: &mut Vec<&'a str>) -> Option<usize> {
     fields.clear();
     if line.contains('\t') {
-        // By bytes: `str::split` searches each field with memchr, whose set-up costs more
-        // than the short fields it scans.
-        let mut start = 0;
-        for (i, &b) in line.as_bytes().iter().enumerate() {
-            if b == b'\t' {
-                fields.push(trim(&line[start..i]));
-                start = i + 1;
-            }
-        }
-        fields.push(trim(&line[start..]));
+        fields.extend(line.split('\t').map(str::trim));
         while fields.last() == Some(&"") {
             fields.pop();
         }
@@ -246,23 +237,6 @@ fn split_fields_into<'a>(line: &'a str, fields: &mut Vec<&'a str>) -> Option<usi
     } else {
         fields.extend(line.split_whitespace());
         None
-    }
-}
-
-/// `str::trim`, with a shortcut for a field that has no white space at either end (most
-/// fields of most files): the same result.
-fn trim(s: &str) -> &str {
-    let b = s.as_bytes();
-    match (b.first(), b.last()) {
-        (Some(&f), Some(&l))
-            if f.is_ascii()
-                && l.is_ascii()
-                && !(f as char).is_whitespace()
-                && !(l as char).is_whitespace() =>
-        {
-            s
-        }
-        _ => s.trim(),
     }
 }
 
